@@ -66,6 +66,14 @@ void report(const Diagnostics& diags, const SourceManager& sources, std::FILE* m
     if (!text.empty()) std::fputs(text.c_str(), messages);
 }
 
+int report_bad_input(const Diagnostics& diags, const SourceManager& sources, const std::filesystem::path& netlist,
+                     std::FILE* messages) {
+    report(diags, sources, messages);
+    std::fputs(fmt::format("gravelsim: {} error{} in {}\n", diags.error_count(), diags.error_count() == 1 ? "" : "s",
+                           netlist.string()).c_str(), messages);
+    return exit_bad_input;
+}
+
 }  // namespace
 
 int run_netlist(const RunRequest& request, std::FILE* messages) {
@@ -77,10 +85,12 @@ int run_netlist(const RunRequest& request, std::FILE* messages) {
         return exit_bad_input;
     }
     netlist::Netlist parsed = netlist::parse_file(request.netlist, sources, diags);
-    if (!request.check_only && !diags.has_errors() && has_step_card(parsed)) {
+    // A text with syntax errors has no tree to elaborate (see parser.hpp).
+    if (diags.has_errors()) return report_bad_input(diags, sources, request.netlist, messages);
+    if (!request.check_only && has_step_card(parsed)) {
         // As in LTspice, a netlist with .step runs every step: the sweep driver takes over.
         SweepRequest sweep{request.netlist, request.parameters, request.output, request.waveform_directory,
-                           request.jobs, request.quiet, std::nullopt, false};
+                           request.jobs, request.quiet, std::nullopt, false, request.stop};
         return run_sweep(sweep, messages);
     }
     ElaborationOptions options;
@@ -95,12 +105,8 @@ int run_netlist(const RunRequest& request, std::FILE* messages) {
         !circuit->analysis.op && !circuit->analysis.modes) {
         diags.error(parsed.title_loc, "nothing to run: the netlist has no .tran, .ac, .op or .modes card");
     }
+    if (diags.has_errors()) return report_bad_input(diags, sources, request.netlist, messages);
     report(diags, sources, messages);
-    if (diags.has_errors()) {
-        std::fputs(fmt::format("gravelsim: {} error{} in {}\n", diags.error_count(), diags.error_count() == 1 ? "" : "s",
-                               request.netlist.string()).c_str(), messages);
-        return exit_bad_input;
-    }
     if (request.check_only) {
         double points = 1;
         for (const auto& step : circuit->analysis.steps) points *= static_cast<double>(step.values.size());

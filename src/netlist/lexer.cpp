@@ -1,19 +1,23 @@
 #include "gravelsim/netlist/lexer.hpp"
 
 #include <algorithm>
+#include <array>
+#include <string_view>
 
 namespace gravelsim::netlist {
 
 namespace {
 
-bool ends_word(char c) {
-    switch (c) {
-        case '=': case '(': case ')': case ',': case '{': case '}': case '\'': case ';':
-            return true;
-        default:
-            return is_blank(c);
-    }
-}
+// Bytes that end a word, as a table: the lexer asks for every byte of the
+// text, and a 100 MiB netlist must be refused within a second or two.
+constexpr std::array<bool, 256> kEndsWord = [] {
+    std::array<bool, 256> table{};
+    for (char c : std::string_view("=(),{}';")) table[static_cast<unsigned char>(c)] = true;
+    for (char c : std::string_view(" \t\r\f\v")) table[static_cast<unsigned char>(c)] = true;
+    return table;
+}();
+
+bool ends_word(char c) { return kEndsWord[static_cast<unsigned char>(c)]; }
 
 std::uint32_t at_least_one(std::size_t n) { return static_cast<std::uint32_t>(std::max<std::size_t>(n, 1)); }
 
@@ -78,12 +82,13 @@ bool Lexer::lex_expression(const LogicalLine& line, std::size_t& part, std::size
 bool Lexer::lex(const LogicalLine& line, std::vector<Token>& tokens, Diagnostics& diags) {
     tokens.clear();
     joined_.clear();
+    only_words_ = true;
     bool ok = true;
     for (std::size_t part = 0; part < line.parts.size(); ++part) {
         std::size_t pos = line.parts[part].content;
         bool space = true;
-        while (pos < line.text(part).size()) {
-            std::string_view s = line.text(part);
+        std::string_view s = line.text(part);
+        while (pos < s.size()) {
             char c = s[pos];
             if (is_blank(c)) {
                 space = true;
@@ -99,6 +104,17 @@ bool Lexer::lex(const LogicalLine& line, std::vector<Token>& tokens, Diagnostics
             token.first_part = token.last_part = static_cast<std::uint32_t>(part);
             token.begin = static_cast<std::uint32_t>(pos);
             space = false;
+            if (!ends_word(c)) {
+                std::size_t end = pos + 1;
+                while (end < s.size() && !ends_word(s[end])) ++end;
+                token.text = s.substr(pos, end - pos);
+                token.end = static_cast<std::uint32_t>(end);
+                token.loc = line.loc(part, pos, end - pos);
+                pos = end;
+                tokens.push_back(token);
+                continue;
+            }
+            only_words_ = false;
             switch (c) {
                 case '=': token.kind = TokenKind::equals; break;
                 case '(': token.kind = TokenKind::lparen; break;
@@ -113,17 +129,11 @@ bool Lexer::lex(const LogicalLine& line, std::vector<Token>& tokens, Diagnostics
                 case '\'':
                     if (!lex_expression(line, part, pos, token, diags)) return false;
                     tokens.push_back(token);
+                    // An expression may end on a later line part.
+                    s = line.text(part);
                     continue;
-                default: {
-                    std::size_t end = pos;
-                    while (end < s.size() && !ends_word(s[end])) ++end;
-                    token.text = s.substr(pos, end - pos);
-                    token.end = static_cast<std::uint32_t>(end);
-                    token.loc = line.loc(part, pos, end - pos);
-                    pos = end;
-                    tokens.push_back(token);
-                    continue;
-                }
+                default:  // a blank or ';', handled above
+                    break;
             }
             token.text = s.substr(pos, 1);
             token.end = static_cast<std::uint32_t>(pos + 1);

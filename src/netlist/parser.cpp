@@ -6,6 +6,7 @@
 
 #include "gravelsim/util/suggest.hpp"
 #include "parser_impl.hpp"
+#include "expression_check.hpp"
 #include "source_file.hpp"
 
 namespace gravelsim::netlist {
@@ -13,14 +14,46 @@ namespace gravelsim::netlist {
 namespace detail {
 
 void Parser::parse_top(std::uint32_t file) {
+    pass_ = Pass::validate;
+    diags_ = &reported_;
+    run_pass(file);
+    if (reported_.has_errors()) return;
+
+    Diagnostics repeated;
+    pass_ = Pass::build;
+    diags_ = &repeated;
+    run_pass(file);
+    diags_ = &reported_;
+    // Both passes read the same texts by the same rules, so this pass cannot
+    // find an error the first one missed; if it ever does, it is not lost.
+    if (repeated.has_errors()) {
+        for (const Diagnostic& d : repeated.entries()) {
+            if (d.severity == Severity::error) reported_.error(d.loc, d.message);
+            else if (d.severity == Severity::note) reported_.note(d.loc, d.message);
+        }
+    }
+}
+
+void Parser::run_pass(std::uint32_t file) {
     includes_.push_back({file_identity(sources_.path(file)), sources_.path(file)});
     parse_body(file, true);
     includes_.pop_back();
 }
 
+std::vector<Item>& Parser::card_items(std::vector<Item>& kept) {
+    if (building()) return kept;
+    scratch_items_.clear();
+    return scratch_items_;
+}
+
+void Parser::finish_items(std::vector<Item>& items) {
+    // Building: the first pass has checked these already.
+    if (!building()) check_expression_syntax(items, *diags_);
+}
+
 void Parser::parse_body(std::uint32_t file, bool top) {
     LineReader reader(sources_, file, limits_.max_line_length);
-    ItemGrouper grouper(diags_);
+    ItemGrouper grouper(*diags_);
     FileContext ctx{file, top, open_.size(), reader, grouper};
 
     if (top) {
@@ -28,7 +61,7 @@ void Parser::parse_body(std::uint32_t file, bool top) {
         PhysicalLine first;
         bool usable = false;
         netlist_.title_loc = SourceLoc{file, 1, 1, 1};
-        if (!reader.read_first_line(first, usable, diags_)) return;
+        if (!reader.read_first_line(first, usable, *diags_)) return;
         if (usable) {
             netlist_.title = sources_.text(file).substr(first.offset, first.length);
             netlist_.title_loc.length = static_cast<std::uint32_t>(std::max<std::size_t>(first.length, 1));
@@ -38,11 +71,14 @@ void Parser::parse_body(std::uint32_t file, bool top) {
     Lexer lexer;
     LogicalLine line;
     std::vector<Token> tokens;
-    while (reader.next(line, diags_)) {
-        if (diags_.saturated()) break;
+    while (reader.next(line, *diags_)) {
+        if (diags_->saturated()) break;
         if (line.unusable) continue;
-        bool lexed_ok = lexer.lex(line, tokens, diags_);
+        bool lexed_ok = lexer.lex(line, tokens, *diags_);
         if (tokens.empty()) continue;  // an unterminated expression swallowed it all
+        // Most of a large netlist is element cards of plain words; grouping
+        // them could not report anything, so the first pass skips the work.
+        if (!building() && lexed_ok && lexer.only_words() && tokens.front().text.front() != '.') continue;
         grouper.reset(line, tokens);
         if (card(ctx, tokens, lexed_ok) == Flow::stop) break;
     }
@@ -52,7 +88,7 @@ void Parser::parse_body(std::uint32_t file, bool top) {
 Parser::Flow Parser::card(FileContext& ctx, std::span<const Token> tokens, bool lexed_ok) {
     const Token& first = tokens.front();
     if (first.kind != TokenKind::word) {
-        diags_.error(ctx.grouper.span_loc(0, 0), "expected an element name or a dot command at the start of the card");
+        diags_->error(ctx.grouper.span_loc(0, 0), "expected an element name or a dot command at the start of the card");
         return Flow::next;
     }
     if (first.text.front() == '.') return dot_card(ctx, first, lexed_ok);
@@ -63,11 +99,14 @@ Parser::Flow Parser::card(FileContext& ctx, std::span<const Token> tokens, bool 
 
 void Parser::element_card(FileContext& ctx, const Token& first) {
     ElementCard card;
-    card.name = std::string(first.text);
-    card.loc = first.loc;
     // Instance parameters of a subcircuit are .param-style: `X1 a b amp gain = 2 * g0`.
     bool instance = first.text.front() == 'x' || first.text.front() == 'X';
-    ctx.grouper.group(1, instance ? RhsRule::param : RhsRule::adjacent, card.items);
+    std::vector<Item>& items = card_items(card.items);
+    ctx.grouper.group(1, instance ? RhsRule::param : RhsRule::adjacent, items);
+    finish_items(items);
+    if (!building()) return;
+    card.name = std::string(first.text);
+    card.loc = first.loc;
     if (instance) {
         // ngspice accepts an optional `params:` before them, as on .subckt.
         std::erase_if(card.items, [](const Item& item) {
@@ -80,7 +119,7 @@ void Parser::element_card(FileContext& ctx, const Token& first) {
 Parser::Flow Parser::dot_card(FileContext& ctx, const Token& first, bool lexed_ok) {
     const std::string command = to_lower(first.text.substr(1));
     if (command.empty()) {
-        diags_.error(first.loc, "expected a command name after '.'");
+        diags_->error(first.loc, "expected a command name after '.'");
         return Flow::next;
     }
     if (command == "subckt") {
@@ -88,15 +127,15 @@ Parser::Flow Parser::dot_card(FileContext& ctx, const Token& first, bool lexed_o
     } else if (command == "ends") {
         close_subckt(ctx);
     } else if (command == "control") {
-        diags_.warning(first.loc, "'.control' blocks are not run by gravelsim; ignored up to '.endc'");
-        if (!ctx.reader.skip_control_block()) diags_.error(first.loc, "'.control' is never closed by '.endc'");
+        diags_->warning(first.loc, "'.control' blocks are not run by gravelsim; ignored up to '.endc'");
+        if (!ctx.reader.skip_control_block()) diags_->error(first.loc, "'.control' is never closed by '.endc'");
     } else if (command == "endc") {
-        diags_.error(first.loc, "'.endc' without a matching '.control'");
+        diags_->error(first.loc, "'.endc' without a matching '.control'");
     } else if (command == "end") {
         if (ctx.top) {
             netlist_.saw_end = true;
         } else {
-            diags_.warning(first.loc, "'.end' in an included file ends only that file");
+            diags_->warning(first.loc, "'.end' in an included file ends only that file");
         }
         return Flow::stop;
     } else if (!lexed_ok) {
@@ -105,13 +144,16 @@ Parser::Flow Parser::dot_card(FileContext& ctx, const Token& first, bool lexed_o
     } else if (command == "include" || command == "inc") {
         include(ctx);
     } else if (command == "lib") {
-        diags_.error(first.loc, "'.lib' is not supported; use .include");
+        diags_->error(first.loc, "'.lib' is not supported; use .include");
     } else {
         DotCard card;
-        card.loc = first.loc;
         bool param_like = command == "param" || command == "func";
+        std::vector<Item>& items = card_items(card.items);
+        ctx.grouper.group(1, param_like ? RhsRule::param : RhsRule::adjacent, items);
+        finish_items(items);
+        if (!building()) return Flow::next;
+        card.loc = first.loc;
         card.command = command;
-        ctx.grouper.group(1, param_like ? RhsRule::param : RhsRule::adjacent, card.items);
         scope().statements.emplace_back(std::move(card));
     }
     return Flow::next;

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <span>
 #include <string>
@@ -17,12 +18,17 @@ namespace gravelsim::netlist::detail {
 class Parser {
 public:
     Parser(SourceManager& sources, Diagnostics& diags, const ParseLimits& limits, Netlist& netlist)
-        : sources_(sources), diags_(diags), limits_(limits), netlist_(netlist) {}
+        : sources_(sources), reported_(diags), diags_(&diags), limits_(limits), netlist_(netlist) {}
 
+    // Two passes over the text. The first checks everything (cards, block
+    // structure, includes, the syntax of every {expression}) and keeps nothing
+    // but the diagnostics, so a broken file of any size costs one scan and no
+    // tree. Only a text without errors is read again to build the tree.
     void parse_top(std::uint32_t file);
 
 private:
     enum class Flow { next, stop };
+    enum class Pass { validate, build };
 
     // What parsing one file needs besides the Parser itself.
     struct FileContext {
@@ -33,6 +39,7 @@ private:
         ItemGrouper& grouper;
     };
 
+    void run_pass(std::uint32_t file);
     void parse_body(std::uint32_t file, bool top);
     // `lexed_ok` false: the lexer reported an error and may have swallowed
     // the rest of the card.
@@ -46,9 +53,17 @@ private:
     void include(FileContext& ctx);
 
     Scope& scope() { return open_.empty() ? netlist_.top : open_.back()->body; }
+    [[nodiscard]] bool building() const { return pass_ == Pass::build; }
+    // The items of a card: kept in the tree when building, else syntax-checked
+    // in reusable scratch storage and dropped.
+    std::vector<Item>& card_items(std::vector<Item>& kept);
+    void finish_items(std::vector<Item>& items);
 
     SourceManager& sources_;
-    Diagnostics& diags_;
+    Diagnostics& reported_;  // what the caller sees
+    Diagnostics* diags_;     // this pass's: the build pass repeats the first one's warnings, so they go elsewhere
+    Pass pass_ = Pass::validate;
+    std::vector<Item> scratch_items_;
     const ParseLimits& limits_;
     Netlist& netlist_;
     // Subcircuits being defined, innermost last. Each is already linked into
@@ -60,6 +75,9 @@ private:
         std::string label;
     };
     std::vector<IncludeEntry> includes_;  // the chain of files being read, top file first
+    // Files already read, by identity: the build pass reads exactly the text
+    // the first pass checked, even if a file changes on disk meanwhile.
+    std::map<std::filesystem::path, std::uint32_t> read_files_;
 };
 
 }  // namespace gravelsim::netlist::detail

@@ -23,12 +23,12 @@ void Parser::open_subckt(FileContext& ctx, bool lexed_ok) {
     // its .ends are consumed without a cascade of follow-on errors.
     bool usable = true;
     if (open_.size() >= limits_.max_subckt_depth) {
-        diags_.error(def->loc, fmt::format("'.subckt' definitions are nested deeper than {}", limits_.max_subckt_depth));
+        diags_->error(def->loc, fmt::format("'.subckt' definitions are nested deeper than {}", limits_.max_subckt_depth));
         usable = false;
     }
     std::size_t i = 1;
     if (g.size() < 2 || g.token(1).kind != TokenKind::word || g.starts_assignment(1)) {
-        if (usable) diags_.error(def->loc, "'.subckt' needs a name");
+        if (usable) diags_->error(def->loc, "'.subckt' needs a name");
         usable = false;
     } else {
         def->name = std::string(g.token(1).text);
@@ -48,7 +48,7 @@ void Parser::open_subckt(FileContext& ctx, bool lexed_ok) {
         if (t.kind == TokenKind::word) {
             def->pins.push_back(g.value_of(i));
         } else {
-            diags_.error(g.span_loc(i, i), fmt::format("expected a pin name of {}, found '{}'", describe(*def),
+            diags_->error(g.span_loc(i, i), fmt::format("expected a pin name of {}, found '{}'", describe(*def),
                                                        g.raw_text(i, i)));
             if (t.kind == TokenKind::lparen && g.match(i) != ItemGrouper::npos) i = g.match(i);
         }
@@ -56,32 +56,35 @@ void Parser::open_subckt(FileContext& ctx, bool lexed_ok) {
 
     std::vector<Item> params;
     // After a lexer error the last parameter would only be reported as missing.
-    if (lexed_ok) g.group(i, RhsRule::param, params);
+    if (lexed_ok) {
+        g.group(i, RhsRule::param, params);
+        finish_items(params);
+    }
     for (Item& item : params) {
         if (item.kind == Item::Kind::assignment) {
             def->params.push_back(std::move(item));
         } else {
-            diags_.error(item.loc, fmt::format("expected 'name=value' after {} of {}",
+            diags_->error(item.loc, fmt::format("expected 'name=value' after {} of {}",
                                                saw_params_keyword ? "'params:'" : "the pins", describe(*def)));
         }
     }
 
-    if (usable) scope().subckts.push_back(def);
+    if (usable && building()) scope().subckts.push_back(def);
     open_.push_back(std::move(def));
 }
 
 void Parser::close_subckt(FileContext& ctx) {
     ItemGrouper& g = ctx.grouper;
     if (open_.size() <= ctx.subckt_base) {
-        diags_.error(g.token(0).loc, "'.ends' without a matching '.subckt'");
+        diags_->error(g.token(0).loc, "'.ends' without a matching '.subckt'");
         return;
     }
     const SubcktDef& def = *open_.back();
     if (g.size() >= 2 && g.token(1).kind == TokenKind::word && !def.name.empty() &&
         !iequals(g.token(1).text, def.name)) {
-        diags_.error(g.token(1).loc,
+        diags_->error(g.token(1).loc,
                      fmt::format("'.ends {}' does not match the open {}", g.token(1).text, describe(def)));
-        diags_.note(def.loc, fmt::format("{} starts here", describe(def)));
+        diags_->note(def.loc, fmt::format("{} starts here", describe(def)));
     }
     open_.pop_back();
 }
@@ -89,7 +92,7 @@ void Parser::close_subckt(FileContext& ctx) {
 void Parser::report_unclosed(std::size_t base) {
     // A definition may not straddle files: the included file must close what it opens.
     for (std::size_t k = base; k < open_.size(); ++k) {
-        diags_.error(open_[k]->loc, fmt::format("{} is never closed by '.ends'", describe(*open_[k])));
+        diags_->error(open_[k]->loc, fmt::format("{} is never closed by '.ends'", describe(*open_[k])));
     }
     open_.resize(std::min(open_.size(), base));
 }
@@ -97,7 +100,7 @@ void Parser::report_unclosed(std::size_t base) {
 void Parser::include(FileContext& ctx) {
     ItemGrouper& g = ctx.grouper;
     if (g.size() < 2 || (g.token(1).kind != TokenKind::word && g.token(1).kind != TokenKind::expression)) {
-        diags_.error(g.token(0).loc, "'.include' needs a file name");
+        diags_->error(g.token(0).loc, "'.include' needs a file name");
         return;
     }
     std::string written;
@@ -112,7 +115,7 @@ void Parser::include(FileContext& ctx) {
             ++last;
         }
         if (last == g.size() || g.token(last).first_part != t.first_part) {
-            diags_.error(t.loc, "unterminated '\"' in the file name");
+            diags_->error(t.loc, "unterminated '\"' in the file name");
             return;
         }
         std::string raw = g.raw_text(1, last);
@@ -122,7 +125,7 @@ void Parser::include(FileContext& ctx) {
     }
     const SourceLoc where = g.span_loc(1, last);
     if (written.empty()) {
-        diags_.error(where, "'.include' needs a file name");
+        diags_->error(where, "'.include' needs a file name");
         return;
     }
 
@@ -133,7 +136,7 @@ void Parser::include(FileContext& ctx) {
     std::string label = path.string();
 
     if (includes_.size() > limits_.max_include_depth) {
-        diags_.error(where, fmt::format("'.include' files are nested deeper than {}", limits_.max_include_depth));
+        diags_->error(where, fmt::format("'.include' files are nested deeper than {}", limits_.max_include_depth));
         return;
     }
     std::filesystem::path identity = file_identity(path);
@@ -141,24 +144,31 @@ void Parser::include(FileContext& ctx) {
         if (includes_[k].identity != identity) continue;
         std::string chain;
         for (std::size_t m = k; m < includes_.size(); ++m) chain += includes_[m].label + " -> ";
-        diags_.error(where, "include cycle: " + chain + label);
+        diags_->error(where, "include cycle: " + chain + label);
         return;
     }
-    // A device or a pipe (/dev/zero, /dev/stdin) would never end, or never come.
-    std::error_code status_error;
-    auto type = std::filesystem::status(path, status_error).type();
-    if (!status_error && type != std::filesystem::file_type::regular && type != std::filesystem::file_type::directory) {
-        diags_.error(where, fmt::format("cannot include '{}': not a regular file", label));
-        return;
+    std::uint32_t file = 0;
+    if (auto known = read_files_.find(identity); known != read_files_.end()) {
+        file = known->second;
+    } else {
+        // A device or a pipe (/dev/zero, /dev/stdin) would never end, or never come.
+        std::error_code status_error;
+        auto type = std::filesystem::status(path, status_error).type();
+        if (!status_error && type != std::filesystem::file_type::regular &&
+            type != std::filesystem::file_type::directory) {
+            diags_->error(where, fmt::format("cannot include '{}': not a regular file", label));
+            return;
+        }
+        std::string text;
+        if (std::error_code ec = read_whole_file(path, text)) {
+            diags_->error(where, fmt::format("cannot open include file '{}': {}", label, ec.message()));
+            return;
+        }
+        // From here on the tokens of this card may dangle: adding a file can move
+        // the text they view.
+        file = sources_.add(label, std::move(text));
+        read_files_.emplace(identity, file);
     }
-    std::string text;
-    if (std::error_code ec = read_whole_file(path, text)) {
-        diags_.error(where, fmt::format("cannot open include file '{}': {}", label, ec.message()));
-        return;
-    }
-    // From here on the tokens of this card may dangle: adding a file can move
-    // the text they view.
-    std::uint32_t file = sources_.add(label, std::move(text));
     includes_.push_back({std::move(identity), std::move(label)});
     parse_body(file, false);
     includes_.pop_back();

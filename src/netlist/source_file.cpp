@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <algorithm>
 #include <memory>
 
 namespace gravelsim::netlist::detail {
@@ -12,17 +13,22 @@ std::error_code read_whole_file(const std::filesystem::path& path, std::string& 
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
     if (!file) return std::error_code(errno ? errno : ENOENT, std::generic_category());
     out.clear();
-    // Read into a string of the file's size: growing it by doubling would
-    // need up to three times the file's size at the moment it reallocates.
+    // Read straight into a string of the file's size: growing it by doubling
+    // would need up to three times the file's size at the moment it
+    // reallocates, and a bounce buffer costs a copy of the whole text. The
+    // size is only a hint (a file may grow while read, a pipe has none).
     std::error_code size_error;
     const std::uintmax_t size = std::filesystem::file_size(path, size_error);
-    if (!size_error && size < out.max_size()) out.reserve(static_cast<std::size_t>(size));
-    char buffer[1 << 16];
+    std::size_t want = !size_error && size < out.max_size() / 2 ? static_cast<std::size_t>(size) + 1 : 1 << 16;
+    std::size_t have = 0;
     for (;;) {
-        std::size_t got = std::fread(buffer, 1, sizeof buffer, file.get());
-        out.append(buffer, got);
-        if (got < sizeof buffer) break;
+        out.resize(have + want);
+        std::size_t got = std::fread(out.data() + have, 1, want, file.get());
+        have += got;
+        if (got < want) break;
+        want = std::max<std::size_t>(want, 1 << 16);
     }
+    out.resize(have);
     // A directory opens fine on Linux and fails on the first read (EISDIR).
     if (std::ferror(file.get())) return std::error_code(errno ? errno : EIO, std::generic_category());
     return {};

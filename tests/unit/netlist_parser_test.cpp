@@ -132,7 +132,6 @@ TEST_F(ParserTest, Title_CannotBeContinued) {
     Netlist n = parse("title\n+ more\nR1 a b 1\n");
     EXPECT_EQ(n.title, "title");
     EXPECT_EQ(diag_lines(), (Strings{"2:1: error: continuation line '+' has no card to continue"}));
-    EXPECT_EQ(n.top.statements.size(), 1u);
 }
 
 // ---------------------------------------------------------------- comments
@@ -163,12 +162,12 @@ TEST_F(ParserTest, Comments_DollarInsideWordIsNotComment) {
 
 TEST_F(ParserTest, Comments_NotInsideExpressions) {
     Netlist n = parse("t\n.param a={b;c} d='e $ f'\n");
-    const DotCard& p = dot(n.top, 0);
-    ASSERT_EQ(p.items.size(), 2u);
-    EXPECT_EQ(p.items[0].value.text, "b;c");
-    EXPECT_TRUE(p.items[0].value.braced);
-    EXPECT_EQ(p.items[1].value.text, "e $ f");
-    EXPECT_TRUE(p.items[1].value.braced);
+    // They reach the expression parser, which refuses them where they are,
+    // instead of cutting the card short as comments.
+    Strings lines = diag_lines();
+    ASSERT_EQ(lines.size(), 2u) << fmt::format("{}", fmt::join(lines, "\n"));
+    EXPECT_EQ(lines[0].substr(0, 5), "2:12:");
+    EXPECT_EQ(lines[1].substr(0, 5), "2:21:");
 }
 
 // ---------------------------------------------------------------- CRLF
@@ -257,7 +256,6 @@ TEST_F(ParserTest, Card_MustStartWithAName) {
     EXPECT_EQ(diag_lines(), (Strings{"2:1: error: expected an element name or a dot command at the start of the card",
                                      "3:1: error: expected an element name or a dot command at the start of the card",
                                      "4:1: error: expected an element name or a dot command at the start of the card"}));
-    ASSERT_EQ(n.top.statements.size(), 1u);
 }
 
 // ---------------------------------------------------------------- calls
@@ -311,16 +309,13 @@ TEST_F(ParserTest, Call_EmptyArgumentList) {
 }
 
 TEST_F(ParserTest, Parens_UnclosedIsErrorAtOpeningParen) {
-    Netlist n = parse("t\nV1 in 0 SIN(0 1 50\nR1 a b 1\n");
-    EXPECT_EQ(diag_lines(), (Strings{"2:12: error: '(' is never closed"}));
-    EXPECT_EQ(value_texts(element(n.top, 0).items), (Strings{"in", "0"}));
-    EXPECT_EQ(element(n.top, 1).name, "R1");
+    Netlist n = parse("t\nV1 in 0 SIN(0 1 50\nR1 a b 1)\n");
+    EXPECT_EQ(diag_lines(), (Strings{"2:12: error: '(' is never closed", "3:9: error: unmatched ')'"}));
 }
 
 TEST_F(ParserTest, Parens_UnmatchedCloseIsError) {
     Netlist n = parse("t\nR1 a b 1k)\n");
     EXPECT_EQ(diag_lines(), (Strings{"2:10: error: unmatched ')'"}));
-    EXPECT_EQ(value_texts(element(n.top, 0).items), (Strings{"a", "b", "1k"}));
 }
 
 TEST_F(ParserTest, Parens_OnlyOutermostUnclosedReported) {
@@ -332,7 +327,6 @@ TEST_F(ParserTest, Parens_WithoutNameIsError) {
     Netlist n = parse("t\nR1 (1k) a {b} (c) d\n");
     EXPECT_EQ(diag_lines(), (Strings{"2:4: error: unexpected '(' without a name before it",
                                      "2:15: error: unexpected '(' without a name before it"}));
-    EXPECT_EQ(value_texts(element(n.top, 0).items), (Strings{"a", "b", "d"}));
 }
 
 TEST_F(ParserTest, Parens_DeepNestingDoesNotRecurse) {
@@ -422,11 +416,10 @@ TEST_F(ParserTest, Braced_ValueAlone) {
 }
 
 TEST_F(ParserTest, Braced_UnterminatedIsErrorAtOpeningBrace) {
-    Netlist n = parse("t\nR1 a b {rload * 2\nR2 a b 1\n");
-    EXPECT_EQ(diag_lines(), (Strings{"2:8: error: unterminated expression: '{' has no matching '}'"}));
-    // The broken card is dropped rather than passed on half-read.
-    ASSERT_EQ(n.top.statements.size(), 1u);
-    EXPECT_EQ(element(n.top, 0).name, "R2");
+    Netlist n = parse("t\nR1 a b {rload * 2\nR2 a b 1)\n");
+    // It ends with its card: the next card is read as before.
+    EXPECT_EQ(diag_lines(), (Strings{"2:8: error: unterminated expression: '{' has no matching '}'",
+                                     "3:9: error: unmatched ')'"}));
 }
 
 TEST_F(ParserTest, Quoted_UnterminatedIsErrorAtOpeningQuote) {
@@ -510,9 +503,6 @@ TEST_F(ParserTest, Param_FunctionDefinitionKey) {
 TEST_F(ParserTest, Param_MissingValueIsError) {
     Netlist n = parse("t\n.param a= b=2\n");
     EXPECT_EQ(diag_lines(), (Strings{"2:9: error: missing value after '=' for 'a'"}));
-    const DotCard& p = dot(n.top, 0);
-    ASSERT_EQ(p.items.size(), 2u);
-    EXPECT_EQ(p.items[1].value.text, "2");
 }
 
 TEST_F(ParserTest, Param_UppercaseCommandLowered) {
@@ -603,17 +593,16 @@ TEST_F(ParserTest, Subckt_EndsNameIsCaseInsensitive) {
 }
 
 TEST_F(ParserTest, Subckt_EndsNameMismatchIsError) {
-    Netlist n = parse("t\n.subckt quarter a\n.ends half\nR1 a b 1\n");
+    Netlist n = parse("t\n.subckt quarter a\n.ends half\n.ends\n");
     EXPECT_EQ(diag_lines(), (Strings{"3:7: error: '.ends half' does not match the open '.subckt quarter'",
-                                     "2:1: note: '.subckt quarter' starts here"}));
-    EXPECT_EQ(n.top.statements.size(), 1u);  // the subckt was closed anyway
+                                     "2:1: note: '.subckt quarter' starts here",
+                                     // the definition was closed anyway
+                                     "4:1: error: '.ends' without a matching '.subckt'"}));
 }
 
 TEST_F(ParserTest, Subckt_MissingEndsIsErrorAtSubcktCard) {
     Netlist n = parse("t\nR0 x y 1\n  .subckt quarter a\nR1 a b 1\n");
     EXPECT_EQ(diag_lines(), (Strings{"3:3: error: '.subckt quarter' is never closed by '.ends'"}));
-    ASSERT_EQ(n.top.subckts.size(), 1u);
-    EXPECT_EQ(n.top.subckts[0]->body.statements.size(), 1u);
 }
 
 TEST_F(ParserTest, Subckt_MissingEndsBeforeEnd) {
@@ -631,29 +620,21 @@ TEST_F(ParserTest, Subckt_StrayEndsIsError) {
 TEST_F(ParserTest, Subckt_MissingNameIsError) {
     Netlist n = parse("t\n.subckt\nR1 a b 1\n.ends\nR2 a b 1\n");
     EXPECT_EQ(diag_lines(), (Strings{"2:1: error: '.subckt' needs a name"}));
-    EXPECT_TRUE(n.top.subckts.empty());
-    ASSERT_EQ(n.top.statements.size(), 1u);
-    EXPECT_EQ(element(n.top, 0).name, "R2");
 }
 
 TEST_F(ParserTest, Subckt_NonAssignmentAfterParamsIsError) {
     Netlist n = parse("t\n.subckt s a params: oops k=1\n.ends\n");
     EXPECT_EQ(diag_lines(), (Strings{"2:21: error: expected 'name=value' after 'params:' of '.subckt s'"}));
-    EXPECT_EQ(n.top.subckts[0]->params.size(), 1u);
 }
 
 TEST_F(ParserTest, Subckt_BadPinIsError) {
     Netlist n = parse("t\n.subckt s a {b} c\n.ends\n");
     EXPECT_EQ(diag_lines(), (Strings{"2:13: error: expected a pin name of '.subckt s', found '{b}'"}));
-    EXPECT_EQ(n.top.subckts[0]->pins.size(), 2u);
 }
 
 TEST_F(ParserTest, Subckt_LexErrorStillOpensTheDefinition) {
     Netlist n = parse("t\n.subckt s a params: k={1\nR1 a 0 1\n.ends s\n");
     EXPECT_EQ(diag_lines(), (Strings{"2:23: error: unterminated expression: '{' has no matching '}'"}));
-    ASSERT_EQ(n.top.subckts.size(), 1u);
-    EXPECT_EQ(n.top.subckts[0]->body.statements.size(), 1u);
-    EXPECT_TRUE(n.top.statements.empty());
 }
 
 TEST_F(ParserTest, Subckt_NestingDepthIsLimited) {
@@ -665,7 +646,6 @@ TEST_F(ParserTest, Subckt_NestingDepthIsLimited) {
     Netlist n = parse(text, limits);
     EXPECT_EQ(diag_lines(), (Strings{"5:1: error: '.subckt' definitions are nested deeper than 3",
                                      "6:1: error: '.subckt' definitions are nested deeper than 3"}));
-    ASSERT_EQ(n.top.subckts.size(), 1u);
 }
 
 // ---------------------------------------------------------------- .include
@@ -731,7 +711,6 @@ TEST_F(ParserTest, Include_MissingFileIsErrorAtPathWithReason) {
     EXPECT_EQ(diag_lines(),
               (Strings{"2:12: error: cannot open include file '" + expected + "': No such file or directory"}));
     expect_loc(diags_.entries()[0].loc, 2, 12, 11);
-    EXPECT_EQ(n.top.statements.size(), 1u);
 }
 
 TEST_F(ParserTest, Include_DirectoryIsErrorWithReason) {
@@ -752,7 +731,6 @@ TEST_F(ParserTest, Include_CycleIsErrorNamingTheChain) {
     std::string la = a.string();
     std::string lb = (dir.path() / "b.cir").string();
     EXPECT_EQ(diag_lines_with_file(), (Strings{"b.cir:2:10: error: include cycle: " + la + " -> " + lb + " -> " + la}));
-    EXPECT_EQ(n.top.statements.size(), 2u);
 }
 
 TEST_F(ParserTest, Include_SelfIncludeIsCycle) {
@@ -771,7 +749,6 @@ TEST_F(ParserTest, Include_DepthIsLimited) {
     limits.max_include_depth = 3;
     Netlist n = parse_file(dir.path() / "main.cir", sources_, diags_, limits);
     EXPECT_EQ(diag_lines_with_file(), (Strings{"f2.cir:2:10: error: '.include' files are nested deeper than 3"}));
-    EXPECT_EQ(n.top.statements.size(), 3u);
 }
 
 TEST_F(ParserTest, Include_SubcktMustCloseInTheSameFile) {
@@ -897,22 +874,20 @@ TEST_F(ParserTest, DotCard_EmptyCommandIsError) {
 TEST_F(ParserTest, LongLine_IsErrorAndParsingContinues) {
     ParseLimits limits;
     limits.max_line_length = 40;
-    Netlist n = parse("t\nR1 a b " + std::string(60, '1') + "\n+ tc=1\nR2 a b 1\n", limits);
-    EXPECT_EQ(diag_lines(), (Strings{"2:1: error: line is 67 bytes long; the limit is 40"}));
-    ASSERT_EQ(n.top.statements.size(), 1u);
-    EXPECT_EQ(element(n.top, 0).name, "R2");
+    Netlist n = parse("t\nR1 a b " + std::string(60, '1') + "\n+ tc=1\nR2 a b 1)\n", limits);
+    EXPECT_EQ(diag_lines(), (Strings{"2:1: error: line is 67 bytes long; the limit is 40", "4:9: error: unmatched ')'"}));
 }
 
 TEST_F(ParserTest, Nul_IsErrorAndParsingContinues) {
-    Netlist n = parse(std::string("t\nR1 a\0 b 1\nR2 a b 1\n", 21));
-    EXPECT_EQ(diag_lines(), (Strings{"2:5: error: unexpected NUL byte"}));
-    ASSERT_EQ(n.top.statements.size(), 1u);
-    EXPECT_EQ(element(n.top, 0).name, "R2");
+    Netlist n = parse(std::string("t\nR1 a\0 b 1\nR2 a b 1)\n", 22));
+    EXPECT_EQ(diag_lines(), (Strings{"2:5: error: unexpected NUL byte", "3:9: error: unmatched ')'"}));
 }
 
 TEST_F(ParserTest, InvalidUtf8_DoesNotCrash) {
     Netlist n = parse("t\xff\nR\xc3\x28 a\xa0\xa1 b 1\n\xfe\xff\n");
-    EXPECT_EQ(n.top.statements.size(), 2u);
+    // "R\xc3(" opens a call that is never closed; the bytes are otherwise words.
+    EXPECT_EQ(diag_lines(), (Strings{"2:3: error: '(' is never closed"}));
+    EXPECT_EQ(n.title, "t\xff");
 }
 
 TEST_F(ParserTest, Garbage_DoesNotCrash) {
@@ -928,9 +903,6 @@ TEST_F(ParserTest, Recovery_ReportsEveryProblemAndKeepsGoing) {
                                      "4:1: error: '.ends' without a matching '.subckt'",
                                      "5:9: error: unmatched ')'",
                                      "6:11: error: '(' is never closed"}));
-    Strings names;
-    for (const auto& s : n.top.statements) names.push_back(std::get<ElementCard>(s).name);
-    EXPECT_EQ(names, (Strings{"R2", "R3", "V1", "R4"}));
 }
 
 // ---------------------------------------------------------------- large inputs
@@ -955,6 +927,60 @@ TEST_F(ParserTest, LargeInput_LongContinuedCardKeepsEveryArgument) {
     EXPECT_TRUE(diags_.entries().empty());
     ASSERT_EQ(n.top.statements.size(), 2u);
     EXPECT_EQ(element(n.top, 0).items[2].args.size(), 400'000u);
+}
+
+// ---------------------------------------------------------------- checked before built
+
+TEST_F(ParserTest, Checked_ExpressionSyntaxIsAParseError) {
+    // Where the expression parser would stop, not where the elaborator would get to it.
+    Netlist n = parse("t\nR1 a 0 {2*(1+}\nV1 a 0 SIN(0 {1**} 50)\n.tran 1m {1m+*2}\n");
+    Strings lines = diag_lines();
+    ASSERT_EQ(lines.size(), 3u) << fmt::format("{}", fmt::join(lines, "\n"));
+    EXPECT_EQ(lines[0].substr(0, 12), "2:14: error:");
+    EXPECT_EQ(lines[1].substr(0, 2), "3:");
+    EXPECT_EQ(lines[2].substr(0, 2), "4:");
+}
+
+TEST_F(ParserTest, Checked_EvenInASubcircuitNobodyUses) {
+    parse("t\n.subckt unused a params: k={3*}\nR1 a 0 {k/}\n.ends\n");
+    Strings lines = diag_lines();
+    ASSERT_EQ(lines.size(), 2u) << fmt::format("{}", fmt::join(lines, "\n"));
+    EXPECT_EQ(lines[0].substr(0, 2), "2:");
+    EXPECT_EQ(lines[1].substr(0, 2), "3:");
+}
+
+TEST_F(ParserTest, Checked_NamesAreNotJudgedHere) {
+    // Unknown parameters and functions are the elaborator's to report, with suggestions.
+    Netlist n = parse("t\nR1 a 0 {nosuch * frobnicate(2)}\n.print tran {v(a) * 2}\n");
+    EXPECT_TRUE(diags_.entries().empty());
+    EXPECT_EQ(n.top.statements.size(), 2u);
+}
+
+TEST_F(ParserTest, Checked_ABrokenTextBuildsNoTree) {
+    // Everything is still checked (both errors are found), but none of it is kept.
+    Netlist n = parse("the title\nR1 a 0 1k\nR2 a 0 {1+}\nC1 a 0 1u\nR3 a b )\n.end\n");
+    EXPECT_EQ(diags_.error_count(), 2u);
+    EXPECT_TRUE(n.top.statements.empty());
+    EXPECT_TRUE(n.top.subckts.empty());
+    EXPECT_EQ(n.title, "the title");
+}
+
+TEST_F(ParserTest, Checked_WarningsAreReportedOnce) {
+    // The tree is built in a second pass over the same text; it must not repeat them.
+    Netlist n = parse("t\n.control\nrun\n.endc\nR1 a 0 1\n");
+    EXPECT_EQ(diag_lines(), (Strings{"2:1: warning: '.control' blocks are not run by gravelsim; ignored up to '.endc'"}));
+    EXPECT_EQ(n.top.statements.size(), 1u);
+}
+
+TEST_F(ParserTest, Checked_AnIncludedFileIsReadOnceForBothPasses) {
+    TempDir dir;
+    fs::path inc = dir.write("part.inc", "R9 a 0 9\n");
+    fs::path top = dir.write("top.cir", "t\n.include part.inc\n.include part.inc\n");
+    Netlist n = parse_file(top, sources_, diags_);
+    EXPECT_TRUE(diags_.entries().empty());
+    ASSERT_EQ(n.top.statements.size(), 2u);
+    // The top file and the included one, each registered once.
+    EXPECT_EQ(sources_.file_count(), 3u);  // index 0 is "no file"
 }
 
 }  // namespace

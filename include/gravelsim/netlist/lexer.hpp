@@ -102,6 +102,9 @@ public:
     // call may dangle afterwards (expressions spanning lines are joined in
     // storage the lexer reuses). Returns false if an error was reported.
     bool lex(const LogicalLine& line, std::vector<Token>& tokens, Diagnostics& diags);
+    // True if the last line lexed held only words (no '=', parentheses,
+    // commas or expressions): nothing in such a card can be malformed.
+    [[nodiscard]] bool only_words() const { return only_words_; }
 
 private:
     bool lex_expression(const LogicalLine& line, std::size_t& part, std::size_t& pos, Token& token,
@@ -110,6 +113,7 @@ private:
     // Pieces of expressions that span physical lines, joined with one space.
     // A deque so that earlier strings (and views into them) never move.
     std::deque<std::string> joined_;
+    bool only_words_ = true;
 };
 
 [[nodiscard]] inline bool is_blank(char c) {

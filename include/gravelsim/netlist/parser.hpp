@@ -37,9 +37,15 @@ struct ParseLimits {
 //  - Physical lines of a card are joined with one space wherever text spans
 //    them (an expression closed on a continuation line, a .param value).
 //
+//  - Every {expression} is parsed for its syntax, wherever it is (also in a
+//    subcircuit nobody instantiates); what its names mean is checked later.
+//
 // Reads a netlist file (and its .include files, relative to the including
-// file) into the AST. Every problem goes to `diags` with its location; the
-// returned Netlist holds whatever could be parsed.
+// file) into the AST. Every problem goes to `diags` with its location. The
+// tree is built only from a text without errors: the text is checked in a
+// first pass that keeps nothing, so a broken file of any size is refused
+// after one scan at the cost of its text. With errors, the returned Netlist
+// holds only the title.
 Netlist parse_file(const std::filesystem::path& path, SourceManager& sources, Diagnostics& diags,
                    const ParseLimits& limits = {});
 
