@@ -95,6 +95,9 @@ int main(int argc, char** argv) {
             }
             sweep_request.shard = parsed;
         }
+        StopRequest stop;
+        SignalWatcher watcher(stop);
+        sweep_request.stop = &stop;
         return run_sweep(sweep_request, stderr);
     }
     if (merge->parsed()) {

@@ -51,6 +51,7 @@ struct PointResult {
     std::vector<double> values;  // the measurements
     std::string error;
     int exit_code = exit_success;
+    bool ran = false;  // false: a stop request came before the point started
 };
 
 // Everything the points share, read-only while they run.
@@ -65,6 +66,7 @@ struct SweepInputs {
 // its result depends on its parameter values alone, never on where or when it runs.
 PointResult run_point(const SweepInputs& in, std::size_t point) {
     PointResult result;
+    result.ran = true;
     Diagnostics diags;
     ElaborationOptions options;
     options.sources = &in.sources;
@@ -87,8 +89,12 @@ PointResult run_point(const SweepInputs& in, std::size_t point) {
         std::unique_ptr<CsvWriter> waveform;
         if (in.request.waveform_directory)
             waveform = std::make_unique<CsvWriter>(*in.request.waveform_directory / fmt::format("point_{:04}.csv", point + 1));
-        result.values = write_transient(*circuit, system, waveform.get(), quiet);
+        result.values = write_transient(*circuit, system, waveform.get(), quiet, in.request.stop);
         if (waveform) waveform->commit();
+    } catch (const Interrupted& e) {
+        // The unfinished waveform file goes with its writer.
+        result.error = e.what();
+        result.exit_code = 128 + e.signal();
     } catch (const std::exception& e) {
         result.error = e.what();
         result.exit_code = exit_simulation_failed;
@@ -102,13 +108,16 @@ std::vector<PointResult> run_points(const SweepInputs& in, const std::vector<std
                                     std::FILE* messages, bool progress) {
     std::vector<PointResult> results(mine.size());
     std::atomic<std::size_t> next{0}, done{0};
+    const StopRequest* stop = in.request.stop;
+    auto stopped = [stop] { return stop != nullptr && stop->requested(); };
     auto worker = [&] {
-        for (std::size_t k; (k = next.fetch_add(1)) < mine.size(); ++done) results[k] = run_point(in, mine[k]);
+        for (std::size_t k; !stopped() && (k = next.fetch_add(1)) < mine.size(); ++done)
+            results[k] = run_point(in, mine[k]);
     };
     std::vector<std::thread> threads;
     for (unsigned j = 0; j < std::min<std::size_t>(jobs, mine.size()); ++j) threads.emplace_back(worker);
     const auto started = std::chrono::steady_clock::now();
-    while (progress && done.load() < mine.size()) {
+    while (progress && done.load() < mine.size() && !stopped()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
         const std::size_t d = done.load();
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -177,6 +186,23 @@ int report_failures(const SweepGrid& grid, const std::vector<std::size_t>& point
         std::fputs(fmt::format("gravelsim: {} of {} points failed; no summary written\n", failed, points.size()).c_str(),
                    messages);
     return code;
+}
+
+// A sweep stopped by a signal: the finished points' waveform files are
+// complete and stay; the summary is not written (it would look complete).
+int report_interrupted(const SweepRequest& request, const std::vector<PointResult>& results, std::FILE* messages) {
+    std::size_t finished = 0;
+    for (const PointResult& r : results) finished += r.ran && r.exit_code == exit_success ? 1 : 0;
+    const int signal = request.stop->signal();
+    std::string kept = request.waveform_directory && finished > 0
+                           ? fmt::format("; the waveforms of the finished points are in {}",
+                                         request.waveform_directory->string())
+                           : "";
+    std::fputs(fmt::format("gravelsim: interrupted by {} after {} of {} points; no summary written{}\n",
+                           signal_name(signal), finished, results.size(), kept)
+                   .c_str(),
+               messages);
+    return 128 + signal;
 }
 
 // The column names: the parameters, then the measurements.
@@ -317,7 +343,14 @@ int run_sweep(const SweepRequest& request, std::FILE* messages) {
     const unsigned here = ranks ? static_cast<unsigned>(std::max(1, ranks->ranks_here())) : 1u;
     const unsigned jobs = request.jobs != 0 ? request.jobs : std::max(1u, cores / here);
     const bool progress = root && !request.quiet && ::isatty(::fileno(messages)) != 0;
+    // From here on a stop request is honoured (a single process only: under
+    // MPI the signal reaches every rank from the launcher, as before).
+    if (request.stop != nullptr && ranks == nullptr) request.stop->set_listening(true);
     std::vector<PointResult> results = run_points(inputs, mine, jobs, messages, progress);
+    if (request.stop != nullptr && ranks == nullptr) {
+        request.stop->set_listening(false);
+        if (request.stop->requested()) return report_interrupted(request, results, messages);
+    }
 
     std::vector<std::size_t> reported = mine;
     if (ranks) {

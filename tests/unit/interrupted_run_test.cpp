@@ -245,6 +245,29 @@ TEST_F(InterruptedRunTest, Sigint_Exits130AndLeavesNoFileAndNoTemporary) {
     EXPECT_TRUE(results_left().empty()) << "left behind: " << results_left().front();
 }
 
+TEST_F(InterruptedRunTest, SweepSigint_StopsAtTheRunningPointAndWritesNoSummary) {
+    // Three points of the long run; the signal comes while the first writes its waveforms.
+    std::string netlist_text = long_netlist;
+    netlist_text.replace(netlist_text.find("R1 a b 1k"), 9, "R1 a b {r}\n.step param r list 1k 2k 3k");
+    auto netlist = write("sweep.cir", netlist_text);
+    const fs::path summary = dir_ / "summary.csv";
+    const fs::path waves = dir_ / "waves";
+    start({"sweep", netlist.string(), "-o", summary.string(), "--keep-waveforms", waves.string(), "-j", "1",
+           "--quiet"});
+    if (child_ <= 0) return;
+    if (!wait_for_temporary(waves / "point_0001.csv", 1 << 20)) return;
+    EXPECT_EQ(::kill(child_, SIGINT), 0);
+    Finished f = wait_for_end(60s);
+    EXPECT_TRUE(f.exited) << "killed by signal " << f.signal << " instead of exiting cleanly";
+    EXPECT_EQ(f.exit_code, 130) << messages();
+    EXPECT_NE(messages().find("gravelsim: interrupted by SIGINT after 0 of 3 points; no summary written"),
+              std::string::npos)
+        << messages();
+    EXPECT_FALSE(fs::exists(summary));
+    EXPECT_EQ(results_left(), std::vector<std::string>{"waves"});
+    EXPECT_TRUE(fs::is_empty(waves)) << "the unfinished point's waveform file must be gone";
+}
+
 TEST_F(InterruptedRunTest, Sigterm_Exits143AndLeavesAnExistingFileAsItWas) {
     const fs::path csv = dir_ / "out.csv";
     std::ofstream(csv) << "earlier results\n";

@@ -1,6 +1,8 @@
 #pragma once
 #include <cstdio>
 #include <filesystem>
+
+#include "gravelsim/analysis/stop_request.hpp"
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +29,10 @@ struct SweepRequest {
     bool quiet = false;                                       // no progress bar
     std::optional<Shard> shard;                               // a partial summary of every N-th point
     bool mpi = false;                                         // spread over the ranks of an MPI job
+    // Honoured between points and at every integrator step (not under MPI,
+    // where the launcher owns the signals): the sweep ends with 128 + signal,
+    // no summary and no half-written waveform file.
+    StopRequest* stop = nullptr;
 };
 
 // Runs the netlist's .tran at every grid point, in parallel, and writes one
