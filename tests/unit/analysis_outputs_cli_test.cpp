@@ -21,30 +21,16 @@
 
 #include <fmt/format.h>
 
+#include "support/cli_runner.hpp"
+
 namespace gravelsim {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-    int exit_code = -1;
-    std::string out;
-    std::string err;
-};
-
-std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-    std::vector<std::string> lines;
-    std::stringstream in(text);
-    for (std::string line; std::getline(in, line);) lines.push_back(line);
-    return lines;
-}
+using test::lines_of;
+using test::Outcome;
+using test::read_file;
 
 std::vector<double> numbers_of(const std::string& line) {
     std::vector<double> values;
@@ -53,44 +39,7 @@ std::vector<double> numbers_of(const std::string& line) {
     return values;
 }
 
-std::string quoted(const std::string& word) {
-    std::string out = "'";
-    for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
-
-class AnalysisOutputsCli : public ::testing::Test {
-protected:
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() / fmt::format("gravelsim_outputs_{}_{}", info->name(), ::getpid());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override {
-        std::error_code ignored;
-        fs::remove_all(dir_, ignored);
-    }
-    fs::path write(const std::string& name, const std::string& text) const {
-        fs::path p = dir_ / name;
-        std::ofstream(p, std::ios::binary) << text;
-        return p;
-    }
-    Outcome run(const std::vector<std::string>& args) const {
-        std::string command = quoted(GRAVELSIM_EXECUTABLE);
-        for (const auto& a : args) command += " " + quoted(a);
-        const fs::path out = dir_ / "stdout.txt";
-        const fs::path err = dir_ / "stderr.txt";
-        command += " >" + quoted(out.string()) + " 2>" + quoted(err.string()) + " </dev/null";
-        int status = std::system(command.c_str());
-        Outcome o;
-        o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        o.out = read_file(out);
-        o.err = read_file(err);
-        return o;
-    }
-    fs::path dir_;
-};
+class AnalysisOutputsCli : public test::ScratchDirTest {};
 
 constexpr double g = 9.81;
 constexpr double two_pi = 2 * std::numbers::pi;

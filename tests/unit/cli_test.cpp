@@ -15,74 +15,20 @@
 
 #include <fmt/format.h>
 
+#include "support/cli_runner.hpp"
+
 namespace gravelsim {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-    int exit_code = -1;
-    std::string out;  // standard output
-    std::string err;  // standard error
-};
-
-std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-    std::vector<std::string> lines;
-    std::stringstream in(text);
-    for (std::string line; std::getline(in, line);) lines.push_back(line);
-    return lines;
-}
-
-std::string quoted(const std::string& word) {
-    std::string out = "'";
-    for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
+using test::lines_of;
+using test::Outcome;
+using test::read_file;
 
 // A fresh directory per test holding the netlists and the outputs.
-class CliTest : public ::testing::Test {
+class CliTest : public test::ScratchDirTest {
 protected:
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() / fmt::format("gravelsim_cli_{}_{}", info->name(), ::getpid());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override {
-        std::error_code ignored;
-        fs::remove_all(dir_, ignored);
-    }
-
-    fs::path write(const std::string& name, const std::string& text) const {
-        fs::path p = dir_ / name;
-        std::ofstream(p, std::ios::binary) << text;
-        return p;
-    }
-
-    // Runs the executable with these arguments (each passed as one word).
-    Outcome run(const std::vector<std::string>& args) const {
-        std::string command = quoted(GRAVELSIM_EXECUTABLE);
-        for (const auto& a : args) command += " " + quoted(a);
-        const fs::path out = dir_ / "stdout.txt";
-        const fs::path err = dir_ / "stderr.txt";
-        command += " >" + quoted(out.string()) + " 2>" + quoted(err.string()) + " </dev/null";
-        int status = std::system(command.c_str());
-        Outcome o;
-        o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        o.out = read_file(out);
-        o.err = read_file(err);
-        fs::remove(out);
-        fs::remove(err);
-        return o;
-    }
-
     // Everything in the directory except the netlists the test wrote.
     std::vector<std::string> stray_files() const {
         std::vector<std::string> names;
@@ -92,8 +38,6 @@ protected:
         }
         return names;
     }
-
-    fs::path dir_;
 };
 
 constexpr const char* good_netlist =

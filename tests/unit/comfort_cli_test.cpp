@@ -17,75 +17,20 @@
 #include "gravelsim/comfort/iso2631.hpp"
 #include "gravelsim/comfort/signal_table.hpp"
 #include "gravelsim/output/csv_writer.hpp"
+#include "support/cli_runner.hpp"
 
 namespace gravelsim::comfort {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-    int exit_code = -1;
-    std::string out;
-    std::string err;
-};
+using test::Outcome;
+using test::read_file;
+using test::fields_of;
+using test::lines_of;
 
-std::string read_text(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-std::string quoted(const std::string& word) {
-    std::string out = "'";
-    for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
-
-std::vector<std::string> split_lines(const std::string& text) {
-    std::vector<std::string> lines;
-    std::stringstream in(text);
-    for (std::string line; std::getline(in, line);) lines.push_back(line);
-    return lines;
-}
-
-std::vector<std::string> split_fields(const std::string& line) {
-    std::vector<std::string> fields;
-    std::stringstream in(line);
-    for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
-    return fields;
-}
-
-// src/cli/comfort_command.cpp is registered by a hook in src/cli/main.cpp
-// (see comfort_command.hpp). Until main.cpp carries it these tests skip;
-// once it does, they hold the executable to it.
-bool main_registers_comfort() {
-    const std::string main_cpp = read_text(fs::path(GRAVELSIM_SOURCE_DIR) / "src" / "cli" / "main.cpp");
-    return main_cpp.find("add_comfort_command") != std::string::npos;
-}
-
-class ComfortCliTest : public ::testing::Test {
+class ComfortCliTest : public test::ScratchDirTest {
 protected:
-    void SetUp() override {
-        if (!main_registers_comfort())
-            GTEST_SKIP() << "src/cli/main.cpp does not call add_comfort_command() yet: the hook is pending";
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() / ("gravelsim_comfort_" + std::string(info->name()) + "_" +
-                                            std::to_string(::getpid()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override {
-        std::error_code ignored;
-        fs::remove_all(dir_, ignored);
-    }
-
-    fs::path write(const std::string& name, const std::string& text) const {
-        const fs::path p = dir_ / name;
-        std::ofstream(p, std::ios::binary) << text;
-        return p;
-    }
-
     // A table like gravelsim run's: time, a displacement zc and an
     // acceleration azc = A sin(2π f t), every number in shortest round-trip
     // form; the samples are kept for evaluating in-process.
@@ -105,21 +50,6 @@ protected:
         return write(name, text);
     }
 
-    Outcome run(const std::vector<std::string>& args) const {
-        std::string command = quoted(GRAVELSIM_EXECUTABLE);
-        for (const auto& a : args) command += " " + quoted(a);
-        const fs::path out = dir_ / "stdout.txt";
-        const fs::path err = dir_ / "stderr.txt";
-        command += " >" + quoted(out.string()) + " 2>" + quoted(err.string()) + " </dev/null";
-        const int status = std::system(command.c_str());
-        Outcome o;
-        o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        o.out = read_text(out);
-        o.err = read_text(err);
-        return o;
-    }
-
-    fs::path dir_;
     std::vector<double> time_, azc_;
 };
 
@@ -130,10 +60,10 @@ TEST_F(ComfortCliTest, PrintsTheHeaderAndOneRow) {
     const Outcome o = run({"comfort", csv.string(), "--column", "azc"});
     ASSERT_EQ(o.exit_code, 0) << o.err;
     EXPECT_EQ(o.err, "");
-    const auto lines = split_lines(o.out);
+    const auto lines = lines_of(o.out);
     ASSERT_EQ(lines.size(), 2u) << o.out;
     EXPECT_EQ(lines[0], header);
-    const auto fields = split_fields(lines[1]);
+    const auto fields = fields_of(lines[1]);
     ASSERT_EQ(fields.size(), 7u) << lines[1];
     EXPECT_EQ(fields[0], "azc");
     EXPECT_EQ(fields[1], "wk");
@@ -154,9 +84,9 @@ TEST_F(ComfortCliTest, WeightingOptionAndFrom) {
     const fs::path csv = write_signal("p.csv", 1000.0, 30.0, 1.0, 1.0);
     const Outcome o = run({"comfort", csv.string(), "--column", "AZC", "--weighting", "WD", "--from", "10"});
     ASSERT_EQ(o.exit_code, 0) << o.err;
-    const auto lines = split_lines(o.out);
+    const auto lines = lines_of(o.out);
     ASSERT_EQ(lines.size(), 2u) << o.out;
-    const auto fields = split_fields(lines[1]);
+    const auto fields = fields_of(lines[1]);
     ASSERT_EQ(fields.size(), 7u);
     EXPECT_EQ(fields[0], "azc") << "the column's own name";
     EXPECT_EQ(fields[1], "wd");
@@ -166,7 +96,7 @@ TEST_F(ComfortCliTest, WeightingOptionAndFrom) {
     // Wf and We have no comfort band.
     const Outcome wf = run({"comfort", csv.string(), "--column", "azc", "--weighting", "wf"});
     ASSERT_EQ(wf.exit_code, 0) << wf.err;
-    EXPECT_TRUE(split_lines(wf.out).at(1).ends_with(",n/a")) << wf.out;
+    EXPECT_TRUE(lines_of(wf.out).at(1).ends_with(",n/a")) << wf.out;
 }
 
 TEST_F(ComfortCliTest, MissingFile_IsExitTwo) {
@@ -216,7 +146,7 @@ TEST_F(ComfortCliTest, SlowButAcceptedRateAndShortRecord_Warn) {
     ASSERT_EQ(o.exit_code, 0) << o.err;
     EXPECT_NE(o.err.find("warning: 'azc' is sampled at 500 Hz"), std::string::npos) << o.err;
     EXPECT_NE(o.err.find("mtvv is nan"), std::string::npos) << o.err;
-    const auto fields = split_fields(split_lines(o.out).at(1));
+    const auto fields = fields_of(lines_of(o.out).at(1));
     ASSERT_EQ(fields.size(), 7u);
     EXPECT_EQ(fields[4], "nan");
 }

@@ -24,32 +24,17 @@
 
 #include <fmt/format.h>
 
+#include "support/cli_runner.hpp"
+
 namespace gravelsim {
 namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-    std::vector<std::string> lines;
-    std::stringstream in(text);
-    for (std::string line; std::getline(in, line);) lines.push_back(line);
-    return lines;
-}
-
-std::vector<std::string> fields_of(const std::string& line) {
-    std::vector<std::string> fields;
-    std::stringstream in(line);
-    for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
-    return fields;
-}
+using test::fields_of;
+using test::lines_of;
+using test::read_file;
 
 // Four million rows of an RC network (about 200 MB, several seconds); the
 // first 1 MiB of them reaches the temporary file within milliseconds.

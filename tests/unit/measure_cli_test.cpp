@@ -15,24 +15,19 @@
 #include <sstream>
 #include <string>
 
+#include "support/cli_runner.hpp"
+
 namespace gravelsim {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
+using test::read_file;
 
-TEST(MeasureCli, TranAndAcMeasurementsGoToStderrAndTheMeasTable) {
-    const fs::path dir = fs::temp_directory_path() / ("gravelsim_meas_cli_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    const fs::path netlist = dir / "rc.cir";
-    std::ofstream(netlist) << R"(RC low-pass, charged from rest and swept
+class MeasureCli : public test::ScratchDirTest {};
+
+TEST_F(MeasureCli, TranAndAcMeasurementsGoToStderrAndTheMeasTable) {
+    const fs::path netlist = write("rc.cir", R"(RC low-pass, charged from rest and swept
 V1 in 0 1 AC 1
 R1 in out 1k
 C1 out 0 1u IC=0
@@ -41,21 +36,17 @@ C1 out 0 1u IC=0
 .meas tran t50 WHEN v(out)=0.5
 .meas tran never WHEN v(out)=2 RISE=1
 .meas ac f3db WHEN vdb(out)=-3
-)";
-    const fs::path err = dir / "stderr.txt";
-    const std::string command = std::string("'") + GRAVELSIM_EXECUTABLE + "' run '" + netlist.string() + "' -o '" +
-                                (dir / "base").string() + "' 2>'" + err.string() + "' </dev/null";
-    const int status = std::system(command.c_str());
-    ASSERT_TRUE(WIFEXITED(status));
-    const std::string messages = read_file(err);
-    EXPECT_EQ(WEXITSTATUS(status), 0) << messages;
+)");
+    const test::Outcome o = run({"run", netlist.string(), "-o", (dir_ / "base").string()});
+    const std::string& messages = o.err;
+    EXPECT_EQ(o.exit_code, 0) << messages;
     EXPECT_NE(messages.find(netlist.string() + ":8:1: warning: .meas never:"), std::string::npos) << messages;
     EXPECT_NE(messages.find("never = failed"), std::string::npos) << messages;
     EXPECT_NE(messages.find("t50 = "), std::string::npos) << messages;
     EXPECT_NE(messages.find("f3db = "), std::string::npos) << messages;
 
     std::map<std::string, std::string> table;
-    std::stringstream rows(read_file(dir / "base.meas.csv"));
+    std::stringstream rows(read_file(dir_ / "base.meas.csv"));
     std::string line;
     ASSERT_TRUE(std::getline(rows, line));
     EXPECT_EQ(line, "name,value");
@@ -66,7 +57,6 @@ C1 out 0 1u IC=0
     const double fc = 1 / (2 * std::numbers::pi * 1e-3);
     EXPECT_NEAR(std::stod(table["f3db"]), fc * std::sqrt(std::pow(10.0, 0.3) - 1), 1e-3 * fc);
     EXPECT_EQ(table["never"], "nan");
-    fs::remove_all(dir);
 }
 
 }  // namespace

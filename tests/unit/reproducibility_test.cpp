@@ -15,45 +15,24 @@
 #include <string>
 #include <vector>
 
+#include "support/cli_runner.hpp"
+
 namespace gravelsim {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
+using test::read_file;
+using test::shell_quoted;
 
-std::string quoted(const std::string& word) {
-    std::string out = "'";
-    for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
-
-class Reproducibility : public ::testing::Test {
+class Reproducibility : public test::ScratchDirTest {
 protected:
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        std::string name = std::string(info->name()) + "_" + std::to_string(::getpid());
-        std::replace(name.begin(), name.end(), '/', '_');
-        dir_ = fs::temp_directory_path() / ("gravelsim_repro_" + name);
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override {
-        std::error_code ignored;
-        fs::remove_all(dir_, ignored);
-    }
-
     // The CSV of one run (written with -o); fails the test if the run fails.
     std::string run_once(const fs::path& netlist, const std::string& tag) const {
         const fs::path csv = dir_ / (tag + ".csv");
         const fs::path err = dir_ / (tag + ".err");
-        std::string command = quoted(GRAVELSIM_EXECUTABLE) + " run " + quoted(netlist.string()) + " -o " +
-                              quoted(csv.string()) + " 2>" + quoted(err.string()) + " </dev/null";
+        std::string command = shell_quoted(GRAVELSIM_EXECUTABLE) + " run " + shell_quoted(netlist.string()) + " -o " +
+                              shell_quoted(csv.string()) + " 2>" + shell_quoted(err.string()) + " </dev/null";
         int status = std::system(command.c_str());
         EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << netlist << ":\n" << read_file(err);
         return read_file(csv);
@@ -67,8 +46,6 @@ protected:
         EXPECT_TRUE(first == second) << netlist << ": two runs wrote different CSV (" << first.size() << " and "
                                      << second.size() << " bytes)";
     }
-
-    fs::path dir_;
 };
 
 TEST_F(Reproducibility, EveryExampleNetlist_TwoRunsWriteByteIdenticalCsv) {

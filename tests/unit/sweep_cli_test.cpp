@@ -17,29 +17,15 @@
 
 #include <fmt/format.h>
 
+#include "support/cli_runner.hpp"
+
 namespace gravelsim {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-    int exit_code = -1;
-    std::string out;
-    std::string err;
-};
-
-std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-std::string quoted(const std::string& word) {
-    std::string out = "'";
-    for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
+using test::Outcome;
+using test::read_file;
 
 // The rows of a CSV text as numbers, after its header line.
 std::vector<std::vector<double>> rows_of(const std::string& csv, std::string* header = nullptr) {
@@ -88,42 +74,7 @@ roadforce ft wheel 0 road=bumps speed={speed} k=190000
 .end
 )";
 
-class SweepCliTest : public ::testing::Test {
-protected:
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() / fmt::format("gravelsim_sweep_{}_{}", info->name(), ::getpid());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override {
-        std::error_code ignored;
-        fs::remove_all(dir_, ignored);
-    }
-
-    fs::path write(const std::string& name, const std::string& text) const {
-        fs::path p = dir_ / name;
-        std::ofstream(p, std::ios::binary) << text;
-        return p;
-    }
-
-    // Runs `program` (the executable unless given) with these words.
-    Outcome run(const std::vector<std::string>& args, const std::string& prefix = "") const {
-        std::string command = prefix + quoted(GRAVELSIM_EXECUTABLE);
-        for (const auto& a : args) command += " " + quoted(a);
-        const fs::path out = dir_ / "stdout.txt";
-        const fs::path err = dir_ / "stderr.txt";
-        command += " >" + quoted(out.string()) + " 2>" + quoted(err.string()) + " </dev/null";
-        int status = std::system(command.c_str());
-        Outcome o;
-        o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        o.out = read_file(out);
-        o.err = read_file(err);
-        return o;
-    }
-
-    fs::path dir_;
-};
+class SweepCliTest : public test::ScratchDirTest {};
 
 TEST_F(SweepCliTest, StepCards_FormAGridFirstSlowest_AgainstTheDividerRatio) {
     // r2 is defined by its .step alone, as LTspice allows.
