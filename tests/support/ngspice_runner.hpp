@@ -163,17 +163,18 @@ inline NgspiceTable parse_wrdata(const std::string& text, const std::vector<std:
 
 }  // namespace detail
 
-// Runs `.tran tran_args` on the netlist (title line first, no .control block,
-// .end optional) and returns the requested vectors (e.g. "v(1)", "i(v1)") at
-// every time point ngspice computed, written with 17 significant digits so
-// they read back exactly. nullopt if ngspice is not installed; throws
-// std::runtime_error, quoting ngspice's console, if it fails.
-inline std::optional<NgspiceTable> run_ngspice(const std::string& netlist_text_without_control,
-                                               const std::string& tran_args,
-                                               const std::vector<std::string>& vectors) {
+// Runs one ngspice analysis command (`analysis` is "tran 1m 1" or "ac dec 10 1 1k")
+// on the netlist (title line first, no .control block, .end optional) and
+// returns the requested vectors at every point ngspice computed, in
+// NgspiceTable::time (the time or the frequency), written with 17
+// significant digits so they read back exactly. nullopt if ngspice is not
+// installed; throws std::runtime_error, quoting ngspice's console, if it fails.
+inline std::optional<NgspiceTable> run_ngspice_analysis(const std::string& netlist_text_without_control,
+                                                        const std::string& analysis,
+                                                        const std::vector<std::string>& vectors) {
     auto ngspice = find_ngspice();
     if (!ngspice) return std::nullopt;
-    if (vectors.empty()) throw std::runtime_error("run_ngspice needs at least one vector");
+    if (vectors.empty()) throw std::runtime_error("an ngspice run needs at least one vector");
 
     detail::ScratchDir scratch;
     const auto netlist_path = scratch.path() / "circuit.cir";
@@ -185,7 +186,7 @@ inline std::optional<NgspiceTable> run_ngspice(const std::string& netlist_text_w
     deck += "set numdgt=17\n";
     deck += "set wr_singlescale\n";
     deck += "set wr_vecnames\n";
-    deck += "tran " + tran_args + "\n";
+    deck += analysis + "\n";
     deck += "wrdata " + table_path.string();
     for (const auto& v : vectors) deck += " " + v;
     // Without quit, ngspice -b exits with status 1 even after a clean run.
@@ -211,6 +212,13 @@ inline std::optional<NgspiceTable> run_ngspice(const std::string& netlist_text_w
     } catch (const std::runtime_error& e) {
         throw failure(e.what());
     }
+}
+
+// `.tran tran_args` (e.g. "1u 1m"): vectors such as "v(1)", "i(v1)" at every time point.
+inline std::optional<NgspiceTable> run_ngspice(const std::string& netlist_text_without_control,
+                                               const std::string& tran_args,
+                                               const std::vector<std::string>& vectors) {
+    return run_ngspice_analysis(netlist_text_without_control, "tran " + tran_args, vectors);
 }
 
 }  // namespace gravelsim::test_support

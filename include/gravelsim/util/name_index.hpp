@@ -23,11 +23,9 @@ public:
     template <typename NameOf>
     [[nodiscard]] std::optional<std::uint32_t> find(std::string_view name, const NameOf& name_of) const {
         if (slots_.empty()) return std::nullopt;
-        const std::uint32_t hash = hash_of(name);
-        for (std::size_t i = hash & mask(); slots_[i].occupied(); i = (i + 1) & mask()) {
-            if (slots_[i].hash == hash && name_of(slots_[i].value) == name) return slots_[i].value;
-        }
-        return std::nullopt;
+        const Slot& slot = slots_[probe(name, hash_of(name), name_of)];
+        if (!slot.occupied()) return std::nullopt;
+        return slot.value;
     }
 
     // Stores `value` under `name` unless the name is present; returns the
@@ -36,11 +34,9 @@ public:
     std::pair<std::uint32_t, bool> insert(std::string_view name, std::uint32_t value, const NameOf& name_of) {
         if (2 * (size_ + 1) > slots_.size()) grow();
         const std::uint32_t hash = hash_of(name);
-        std::size_t i = hash & mask();
-        for (; slots_[i].occupied(); i = (i + 1) & mask()) {
-            if (slots_[i].hash == hash && name_of(slots_[i].value) == name) return {slots_[i].value, false};
-        }
-        slots_[i] = Slot{hash, value};
+        Slot& slot = slots_[probe(name, hash, name_of)];
+        if (slot.occupied()) return {slot.value, false};
+        slot = Slot{hash, value};
         ++size_;
         return {value, true};
     }
@@ -59,6 +55,17 @@ private:
         return static_cast<std::uint32_t>(h ^ (h >> 32));
     }
     [[nodiscard]] std::size_t mask() const { return slots_.size() - 1; }
+
+    // The slot holding `name`, or the empty slot where it would go. The
+    // table is never full (at most half), so the probe always ends.
+    template <typename NameOf>
+    [[nodiscard]] std::size_t probe(std::string_view name, std::uint32_t hash, const NameOf& name_of) const {
+        std::size_t i = hash & mask();
+        for (; slots_[i].occupied(); i = (i + 1) & mask()) {
+            if (slots_[i].hash == hash && name_of(slots_[i].value) == name) break;
+        }
+        return i;
+    }
 
     // The stored hashes make a rehash a pass over this array alone, without
     // touching any name.
