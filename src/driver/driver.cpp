@@ -39,7 +39,7 @@ std::optional<std::vector<ParameterOverride>> read_overrides(const std::vector<s
         }
         netlist::Value value{w.substr(eq + 1), SourceLoc{file, line, static_cast<std::uint32_t>(eq + 2),
                                                          static_cast<std::uint32_t>(w.size() - eq - 1)}};
-        overrides.push_back({w.substr(0, eq), std::move(value)});
+        overrides.push_back({w.substr(0, eq), std::move(value), SourceLoc{file, line, 1, static_cast<std::uint32_t>(eq)}});
     }
     if (!ok) return std::nullopt;
     return overrides;

@@ -39,7 +39,8 @@ std::unique_ptr<Circuit> Elaborator::run(const netlist::Netlist& netlist) {
     for (std::size_t i = 0; i < options_.overrides.size(); ++i) {
         if (override_used_[i]) continue;
         const auto& o = options_.overrides[i];
-        diags_.error(o.value.loc, fmt::format("--param '{}' matches no top-level .param{}", o.name,
+        diags_.error(o.name_loc.valid() ? o.name_loc : o.value.loc,
+                     fmt::format("--param '{}' matches no top-level .param{}", o.name,
                                               did_you_mean(o.name, globals_.parameter_names())));
     }
     read_timing(netlist.top);
@@ -52,8 +53,21 @@ std::unique_ptr<Circuit> Elaborator::run(const netlist::Netlist& netlist) {
     SolverOptions& o = circuit_->analysis.options;
     if (has_mechanical_ && !o.abstol_given) o.abstol = mechanical_abstol;
     report_unused_parameters();
+    report_unrun_measurements();
     frame_ = nullptr;
     return std::move(circuit_);
+}
+
+void Elaborator::report_unrun_measurements() {
+    const AnalysisSpec& spec = circuit_->analysis;
+    for (const auto& m : circuit_->measurements) {
+        if (!spec.tran)
+            diags_.warning(m.loc, fmt::format("'.meas tran {}' is not measured: the netlist has no .tran card", m.name));
+    }
+    for (const auto& m : circuit_->ac_measurements) {
+        if (!spec.ac)
+            diags_.warning(m.loc, fmt::format("'.meas ac {}' is not measured: the netlist has no .ac card", m.name));
+    }
 }
 
 void Elaborator::read_parameters(const netlist::Scope& scope, ParamScope& params, bool top_level) {

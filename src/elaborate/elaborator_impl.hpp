@@ -37,6 +37,8 @@ public:
 private:
     void read_parameters(const netlist::Scope& scope, ParamScope& params, bool top_level);
     void report_unused_parameters();
+    // A .meas of an analysis the netlist does not run would be dropped without a word.
+    void report_unrun_measurements();
     void expand(const netlist::Scope& scope);
     void build_element(const netlist::ElementCard& card);
     void expand_instance(const netlist::ElementCard& card);

@@ -137,10 +137,10 @@ TEST_F(CliTest, ParamOverride_MatchingNothingOrMalformed_IsBadInput) {
     Outcome unknown = run({"run", netlist.string(), "--param", "rr=22"});
     EXPECT_EQ(unknown.exit_code, 2);
     // --param values live in the pseudo-file "<command line>", one per line;
-    // the caret marks the value of the override.
-    EXPECT_NE(unknown.err.find("<command line>:1:4: error: --param 'rr' matches no top-level .param (did you mean 'r'?)\n"
+    // the caret marks the name that matches nothing.
+    EXPECT_NE(unknown.err.find("<command line>:1:1: error: --param 'rr' matches no top-level .param (did you mean 'r'?)\n"
                                "    1 | rr=22\n"
-                               "      |    ^~\n"),
+                               "      | ^~\n"),
               std::string::npos)
         << unknown.err;
     EXPECT_EQ(unknown.out, "");

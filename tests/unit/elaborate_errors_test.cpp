@@ -486,6 +486,19 @@ TEST(OptionErrors, ReltolOfOneOrMore_IsRejected) {
     EXPECT_TRUE(error_at(*e, "reltol must be below 1", 3, 1));
 }
 
+// ------------------------------------------------------------------- .meas
+
+TEST(MeasureWarnings, AMeasurementOfAnAnalysisNotRun_IsWarnedAtItsCard) {
+    auto tran_only = elaborate_text("t\nV1 a 0 1 AC 1\nR1 a 0 1\n.tran 1u 1m\n.meas ac peak MAX vm(a)\n");
+    EXPECT_TRUE(warning_at(*tran_only, "'.meas ac peak' is not measured: the netlist has no .ac card", 5, 1));
+    EXPECT_FALSE(tran_only->diags.has_errors()) << tran_only->messages();
+    auto ac_only = elaborate_text("t\nV1 a 0 1 AC 1\nR1 a 0 1\n.ac dec 10 1 1k\n.meas tran top MAX v(a)\n");
+    EXPECT_TRUE(warning_at(*ac_only, "'.meas tran top' is not measured: the netlist has no .tran card", 5, 1));
+    auto both = elaborate_text("t\nV1 a 0 1 AC 1\nR1 a 0 1\n.ac dec 10 1 1k\n.tran 1u 1m\n"
+                               ".meas tran top MAX v(a)\n.meas ac peak MAX vm(a)\n");
+    EXPECT_EQ(both->diags.warning_count(), 0u) << both->messages();
+}
+
 // --------------------------------------------------------------------- .ic
 
 TEST(InitialConditionErrors, UnknownNode_SuggestsTheClosest) {

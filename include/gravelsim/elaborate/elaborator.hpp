@@ -17,6 +17,9 @@ class SourceManager;
 struct ParameterOverride {
     std::string name;
     netlist::Value value;
+    // Where the name is written, for "matches no .param"; when not valid,
+    // that error points at the value.
+    SourceLoc name_loc{};
 };
 
 struct ElaborationOptions {
