@@ -37,6 +37,27 @@ MnaSystem::MnaSystem(const Circuit& circuit) : circuit_(circuit), size_(circuit.
     for (const auto& m : stamper.g_entries()) g_values_[slot_of(m.row, m.col)] += m.value;
     for (const auto& m : stamper.c_entries()) c_values_[slot_of(m.row, m.col)] += m.value;
 
+    // The residual runs by rows: each entry of r is written once, from
+    // contiguous slots, instead of scattered updates column by column. The
+    // columns of a row come in ascending order, the order in which the
+    // column-wise loop added them, so r is the same to the last bit.
+    row_starts_.assign(size_ + 1, 0);
+    for (int row : row_indices_) ++row_starts_[static_cast<std::size_t>(row) + 1];
+    for (std::size_t i = 0; i < size_; ++i) row_starts_[i + 1] += row_starts_[i];
+    row_columns_.resize(row_indices_.size());
+    row_g_.resize(row_indices_.size());
+    row_c_.resize(row_indices_.size());
+    std::vector<int> next(row_starts_.begin(), row_starts_.end() - 1);
+    for (std::size_t j = 0; j < size_; ++j) {
+        for (int s = column_starts_[j]; s < column_starts_[j + 1]; ++s) {
+            const auto slot = static_cast<std::size_t>(s);
+            const auto k = static_cast<std::size_t>(next[static_cast<std::size_t>(row_indices_[slot])]++);
+            row_columns_[k] = static_cast<int>(j);
+            row_g_[k] = g_values_[slot];
+            row_c_[k] = c_values_[slot];
+        }
+    }
+
     differential_.assign(size_, 0.0);
     for (std::size_t j = 0; j < size_; ++j) {
         for (int s = column_starts_[j]; s < column_starts_[j + 1]; ++s) {
@@ -54,14 +75,16 @@ void MnaSystem::sources(const SourceContext& ctx, std::span<double> b) const {
 void MnaSystem::residual(const SourceContext& ctx, std::span<const double> x, std::span<const double> xdot,
                          std::span<double> r) const {
     sources(ctx, r);
-    for (double& v : r) v = -v;
-    for (std::size_t j = 0; j < size_; ++j) {
-        const double xj = x[j];
-        const double dj = xdot[j];
-        for (int s = column_starts_[j]; s < column_starts_[j + 1]; ++s) {
-            const auto slot = static_cast<std::size_t>(s);
-            r[static_cast<std::size_t>(row_indices_[slot])] += g_values_[slot] * xj + c_values_[slot] * dj;
+    const int* columns = row_columns_.data();
+    const double* g = row_g_.data();
+    const double* c = row_c_.data();
+    for (std::size_t i = 0; i < size_; ++i) {
+        double v = -r[i];
+        for (int k = row_starts_[i]; k < row_starts_[i + 1]; ++k) {
+            const auto j = static_cast<std::size_t>(columns[k]);
+            v += g[k] * x[j] + c[k] * xdot[j];
         }
+        r[i] = v;
     }
 }
 

@@ -46,6 +46,11 @@ private:
     std::vector<int> row_indices_;
     std::vector<double> g_values_;
     std::vector<double> c_values_;
+    // The same pattern by rows (columns ascending in each), for the residual.
+    std::vector<int> row_starts_;
+    std::vector<int> row_columns_;
+    std::vector<double> row_g_;
+    std::vector<double> row_c_;
     std::vector<double> differential_;
     std::vector<const Element*> sourcing_;
 };
