@@ -38,20 +38,38 @@ void SignalHistory::record(double t, std::span<const double> x, std::span<const 
     }
 }
 
+std::pair<const SignalHistory::Sample*, const SignalHistory::Sample*> SignalHistory::bracket(const Element& owner,
+                                                                                          double t) const {
+    const auto& s = channels_[index_.at(&owner)].samples;
+    if (s.size() < 2 || t <= s.front().t || t >= s.back().t) return {nullptr, nullptr};
+    auto after = std::upper_bound(s.begin(), s.end(), t, [](double v, const Sample& x) { return v < x.t; });
+    return {&*(after - 1), &*after};
+}
+
 double SignalHistory::value(const Element& owner, double t) const {
-    const Channel& c = channels_[index_.at(&owner)];
-    const auto& s = c.samples;
+    const auto& s = channels_[index_.at(&owner)].samples;
     if (s.empty()) return 0.0;
     if (t <= s.front().t) return s.front().value;
     if (t >= s.back().t) return s.back().value;
-    auto after = std::upper_bound(s.begin(), s.end(), t, [](double v, const Sample& x) { return v < x.t; });
-    const Sample& b = *after;
-    const Sample& a = *(after - 1);
-    const double h = b.t - a.t;
-    const double u = (t - a.t) / h;
+    auto [a, b] = bracket(owner, t);
+    const double h = b->t - a->t;
+    const double u = (t - a->t) / h;
     const double u2 = u * u, u3 = u2 * u;
-    return (2 * u3 - 3 * u2 + 1) * a.value + (u3 - 2 * u2 + u) * h * a.rate + (-2 * u3 + 3 * u2) * b.value +
-           (u3 - u2) * h * b.rate;
+    return (2 * u3 - 3 * u2 + 1) * a->value + (u3 - 2 * u2 + u) * h * a->rate + (-2 * u3 + 3 * u2) * b->value +
+           (u3 - u2) * h * b->rate;
+}
+
+double SignalHistory::rate(const Element& owner, double t) const {
+    const auto& s = channels_[index_.at(&owner)].samples;
+    if (s.empty() || t < s.front().t) return 0.0;
+    if (t == s.front().t) return s.front().rate;
+    if (t >= s.back().t) return s.back().rate;
+    auto [a, b] = bracket(owner, t);
+    const double h = b->t - a->t;
+    const double u = (t - a->t) / h;
+    const double u2 = u * u;
+    return ((6 * u2 - 6 * u) * a->value + (6 * u - 6 * u2) * b->value) / h + (3 * u2 - 4 * u + 1) * a->rate +
+           (3 * u2 - 2 * u) * b->rate;
 }
 
 }  // namespace gravelsim

@@ -14,6 +14,9 @@ public:
         : profile_(std::move(profile)), speed_(speed), offset_(offset) {}
     double value(double t) const override { return profile_->height(speed_ * t - offset_); }
     double derivative(double t) const override { return speed_ * profile_->slope(speed_ * t - offset_); }
+    double higher_derivative(double t, int order) const override {
+        return std::pow(speed_, order) * profile_->higher_derivative(speed_ * t - offset_, order);
+    }
     std::vector<double> breakpoints(double tstart, double tstop) const override {
         std::vector<double> times;
         for (double s : profile_->corners(speed_ * tstart - offset_, speed_ * tstop - offset_))
@@ -34,6 +37,7 @@ public:
     ScaledWaveform(WaveformPtr inner, double gain) : inner_(std::move(inner)), gain_(gain) {}
     double value(double t) const override { return gain_ * inner_->value(t); }
     double derivative(double t) const override { return gain_ * inner_->derivative(t); }
+    double higher_derivative(double t, int order) const override { return gain_ * inner_->higher_derivative(t, order); }
     std::vector<double> breakpoints(double a, double b) const override { return inner_->breakpoints(a, b); }
     std::string describe() const override { return fmt::format("{} * {}", gain_, inner_->describe()); }
 
@@ -46,12 +50,8 @@ class DerivativeWaveform final : public Waveform {
 public:
     explicit DerivativeWaveform(WaveformPtr inner) : inner_(std::move(inner)) {}
     double value(double t) const override { return inner_->derivative(t); }
-    // Nothing downstream integrates a second derivative exactly; a central
-    // difference of the exact first derivative is enough for consistency checks.
-    double derivative(double t) const override {
-        const double h = 1e-7 * std::max(1.0, std::abs(t));
-        return (inner_->derivative(t + h) - inner_->derivative(t - h)) / (2 * h);
-    }
+    double derivative(double t) const override { return inner_->higher_derivative(t, 2); }
+    double higher_derivative(double t, int order) const override { return inner_->higher_derivative(t, order + 1); }
     std::vector<double> breakpoints(double a, double b) const override { return inner_->breakpoints(a, b); }
     std::string describe() const override { return fmt::format("d/dt {}", inner_->describe()); }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <complex>
 #include <cstdint>
 #include <limits>
 #include <numbers>
@@ -69,6 +70,7 @@ public:
     explicit DcWaveform(double value) : value_(value) {}
     [[nodiscard]] double value(double) const override { return value_; }
     [[nodiscard]] double derivative(double) const override { return 0.0; }
+    [[nodiscard]] double higher_derivative(double, int) const override { return 0.0; }
     [[nodiscard]] std::string describe() const override { return fmt::format("DC {}", value_); }
 
 private:
@@ -101,6 +103,16 @@ public:
         return va_ * std::exp(-time * theta_) * (omega * std::cos(angle) - theta_ * std::sin(angle));
     }
 
+    // The damped sine is va Im(e^{(j omega - theta) time + j phase}), so each
+    // derivative multiplies by (j omega - theta).
+    [[nodiscard]] double higher_derivative(double t, int order) const override {
+        double time = t - td_;
+        if (time < 0) return 0.0;
+        const std::complex<double> rate(-theta_, 2.0 * std::numbers::pi * freq_);
+        const std::complex<double> wave = std::exp(rate * time + std::complex<double>(0.0, phase_));
+        return va_ * (std::pow(rate, order) * wave).imag();
+    }
+
     [[nodiscard]] std::vector<double> breakpoints(double tstart, double tstop) const override {
         // The slope jumps where the delay ends; before that the value is flat.
         std::vector<double> times;
@@ -109,6 +121,7 @@ public:
         return times;
     }
 
+    [[nodiscard]] double highest_frequency() const override { return std::abs(freq_); }
     [[nodiscard]] std::string describe() const override { return describe_call("SIN", args_); }
 
 private:
@@ -154,6 +167,9 @@ public:
         return 0.0;
     }
 
+    // Straight segments: the slope only jumps, at the corners (breakpoints).
+    [[nodiscard]] double higher_derivative(double, int) const override { return 0.0; }
+
     // Lists every corner in the window, so a long run with a short period
     // yields a long list; callers wanting less should ask for a smaller window.
     [[nodiscard]] std::vector<double> breakpoints(double tstart, double tstop) const override {
@@ -180,6 +196,7 @@ public:
         return times;
     }
 
+    [[nodiscard]] double highest_frequency() const override { return per_ > 0 ? 1.0 / per_ : 0.0; }
     [[nodiscard]] std::string describe() const override { return describe_call("PULSE", args_); }
 
 private:
@@ -224,6 +241,8 @@ public:
         double span = times_[i] - times_[i - 1];
         return span > 0 ? (values_[i] - values_[i - 1]) / span : 0.0;
     }
+
+    [[nodiscard]] double higher_derivative(double, int) const override { return 0.0; }
 
     [[nodiscard]] std::vector<double> breakpoints(double tstart, double tstop) const override {
         std::vector<double> times = times_;

@@ -131,6 +131,12 @@ std::vector<double> write_transient(Circuit& circuit, const MnaSystem& system, C
         throw;
     }
     if (pipeline) pipeline->finish();
+    if (report.messages != nullptr) {
+        for (const auto& warning : stats.warnings)
+            std::fputs(fmt::format("gravelsim: warning: {}\n", warning).c_str(), report.messages);
+        if (report.print_stats)
+            for (const auto& note : stats.notes) std::fputs(fmt::format("gravelsim: {}\n", note).c_str(), report.messages);
+    }
     if (report.print_stats) {
         std::fputs(fmt::format("gravelsim: {} unknowns, {} solver, {} steps, {} residuals, {} Jacobians, {} error-test "
                                "failures, {} rows\n",

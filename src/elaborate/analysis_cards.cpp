@@ -375,7 +375,10 @@ void Elaborator::read_options(const netlist::DotCard& card) {
                              fmt::format("option '{}' must be a whole number no larger than {:g}", key, max_count_option));
                 continue;
             }
-            if (key == "maxsteps") o.max_steps = static_cast<long>(*v);
+            if (key == "maxsteps") {
+                o.max_steps = static_cast<long>(*v);
+                o.max_steps_given = true;
+            }
             else o.max_rows = static_cast<std::size_t>(*v);
             continue;
         }

@@ -120,30 +120,25 @@ bool check_loops(const std::vector<Edge>& edges, std::size_t n, const char* what
     return clean;
 }
 
-// A node that no resistor, capacitor or voltage-type source reaches has no
-// voltage of its own: with inductors it is an index-2 network IDA cannot
-// start (a force on a massless spring end); with current sources alone it
-// is singular. The DC-path check already names the latter when an
-// operating point is computed.
+// A node that no resistor, capacitor, inductor or voltage-type source
+// reaches has no voltage of its own: with current sources alone the network
+// is singular. (A node reached only by inductors and current sources is an
+// inductor cutset: its voltage follows from the sources' derivatives, which
+// the transient's index reduction computes.) The DC-path check already names
+// such nodes when an operating point is computed.
 bool check_undetermined(const Circuit& circuit, const Recorder& graph, bool dc_path_checked, Diagnostics& diags) {
     std::vector<bool> inductive(graph.touched.size(), false);
     for (const auto& e : graph.dc_only_constraints) inductive[e.a] = inductive[e.b] = true;
     bool clean = true;
     for (std::size_t u = 0; u + 1 < graph.touched.size(); ++u) {
         if (!circuit.is_node(static_cast<Unknown>(u)) || graph.touched[u] == nullptr || graph.settled[u]) continue;
-        if (!inductive[u] && dc_path_checked) continue;
+        if (inductive[u] || dc_path_checked) continue;
         std::string name = circuit.unknown_name(static_cast<Unknown>(u));
         name = name.substr(2, name.size() - 3);
-        std::string message =
-            inductive[u]
-                ? fmt::format("node '{}' is reached only by inductors (springs) and current (force) sources, so "
-                              "nothing determines its voltage (velocity); add a capacitor (mass) or a resistor "
-                              "(damper) at it",
-                              name)
-                : fmt::format("node '{}' is reached only by current (force) sources, so nothing determines its "
-                              "voltage (velocity); add a capacitor (mass) or a resistor (damper) at it",
-                              name);
-        diags.error(graph.touched[u]->loc(), message);
+        diags.error(graph.touched[u]->loc(),
+                    fmt::format("node '{}' is reached only by current (force) sources, so nothing determines its "
+                                "voltage (velocity); add a capacitor (mass) or a resistor (damper) at it",
+                                name));
         clean = false;
     }
     return clean;

@@ -25,6 +25,13 @@ public:
         return 0.5 * height_ * wavenumber_ * std::sin(wavenumber_ * (s - at_));
     }
 
+    // Right-sided: at the far end the flat road ahead counts.
+    [[nodiscard]] double higher_derivative(double s, int order) const override {
+        if (s < at_ || s >= at_ + length_) return 0.0;
+        return -0.5 * height_ * std::pow(wavenumber_, order) *
+               std::cos(wavenumber_ * (s - at_) + order * std::numbers::pi / 2);
+    }
+
     [[nodiscard]] std::vector<double> corners(double s0, double s1) const override {
         std::vector<double> out;
         for (double s : {at_, at_ + length_})

@@ -35,6 +35,9 @@ public:
         return (heights_[i + 1] - heights_[i]) / (distances_[i + 1] - distances_[i]);
     }
 
+    // Straight segments between the samples.
+    [[nodiscard]] double higher_derivative(double, int) const override { return 0.0; }
+
     // Every sample is a kink, the end points included (the slope drops to 0 there).
     [[nodiscard]] std::vector<double> corners(double s0, double s1) const override {
         auto first = std::lower_bound(distances_.begin(), distances_.end(), s0);

@@ -67,6 +67,14 @@ public:
         return sum;
     }
 
+    [[nodiscard]] double higher_derivative(double s, int order) const override {
+        const double quarter_turns = order * std::numbers::pi / 2;
+        double sum = 0.0;
+        for (std::size_t i = 0; i < amplitudes_.size(); ++i)
+            sum += amplitudes_[i] * std::pow(wavenumbers_[i], order) * std::cos(wavenumbers_[i] * s + phases_[i] + quarter_turns);
+        return sum;
+    }
+
     [[nodiscard]] std::string describe() const override {
         std::ostringstream out;
         out.precision(15);

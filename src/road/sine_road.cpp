@@ -20,6 +20,11 @@ public:
         return amplitude_ * wavenumber_ * std::cos(wavenumber_ * s + phase_);
     }
 
+    // Each derivative multiplies by the wavenumber and advances the phase a quarter turn.
+    [[nodiscard]] double higher_derivative(double s, int order) const override {
+        return amplitude_ * std::pow(wavenumber_, order) * std::sin(wavenumber_ * s + phase_ + order * std::numbers::pi / 2);
+    }
+
     [[nodiscard]] std::string describe() const override {
         std::ostringstream out;
         out.precision(15);

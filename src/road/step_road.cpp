@@ -33,6 +33,13 @@ public:
         return 0.5 * height_ * wavenumber_ * std::sin(wavenumber_ * (s - at_));
     }
 
+    // Right-sided on the ramp; zero on the flat parts and for a sharp step.
+    [[nodiscard]] double higher_derivative(double s, int order) const override {
+        if (s < at_ || s >= at_ + ramp_ || ramp_ == 0.0) return 0.0;
+        return -0.5 * height_ * std::pow(wavenumber_, order) *
+               std::cos(wavenumber_ * (s - at_) + order * std::numbers::pi / 2);
+    }
+
     [[nodiscard]] std::vector<double> corners(double s0, double s1) const override {
         std::vector<double> out;
         if (at_ >= s0 && at_ <= s1) out.push_back(at_);

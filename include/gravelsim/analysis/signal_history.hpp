@@ -4,6 +4,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "gravelsim/circuit/delayed_signals.hpp"
 #include "gravelsim/circuit/element.hpp"
 
 namespace gravelsim {
@@ -14,7 +15,7 @@ namespace gravelsim {
 // as accurate as the integrator's own low-order dense output; before the
 // first record it is the initial value (a delay line holds its input's
 // initial value until t = delay).
-class SignalHistory {
+class SignalHistory final : public DelayedSignals {
 public:
     void add_channel(const Element& owner, const LinearSignal& sense, double delay);
     [[nodiscard]] bool empty() const { return channels_.empty(); }
@@ -26,7 +27,9 @@ public:
     void record(double t, std::span<const double> x, std::span<const double> xdot);
     // The state part of the owner's sensed signal at time t (the caller adds
     // any source part, which is known exactly at every time).
-    [[nodiscard]] double value(const Element& owner, double t) const;
+    [[nodiscard]] double value(const Element& owner, double t) const override;
+    // Its rate: the derivative of the same interpolant (zero before the first record).
+    [[nodiscard]] double rate(const Element& owner, double t) const override;
 
 private:
     struct Sample {
@@ -37,6 +40,8 @@ private:
         double delay;
         std::deque<Sample> samples;
     };
+    // The step [a, b] of the channel's samples holding t, or nullptr outside them.
+    [[nodiscard]] std::pair<const Sample*, const Sample*> bracket(const Element& owner, double t) const;
     std::vector<Channel> channels_;
     std::unordered_map<const Element*, std::size_t> index_;
 };

@@ -25,7 +25,11 @@ struct TransientStats {
     long error_test_failures = 0;
     long nonlinear_failures = 0;
     std::size_t rows = 0;
-    std::string linear_solver;  // "dense" or "klu"
+    std::string linear_solver;  // "dense", "klu", or "none" for a network without states
+    // How the equations were reduced before integrating them (for --stats).
+    std::vector<std::string> notes;
+    // Worth telling every user: a state forced to jump at the start.
+    std::vector<std::string> warnings;
 };
 
 // Integrates G x + C x' = B(t) with SUNDIALS IDAS from t = 0 to tstop and

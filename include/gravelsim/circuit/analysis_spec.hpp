@@ -41,7 +41,9 @@ struct SolverOptions {
     bool abstol_given = false;
     double vntol = 1e-6;    // voltages (velocities)
     SolverChoice solver = SolverChoice::automatic;
+    // Without .options maxsteps the limit grows with the run (see transient_support.cpp).
     long max_steps = 5'000'000;
+    bool max_steps_given = false;
     // More .tran output rows than this is an error before anything runs.
     std::size_t max_rows = 10'000'000;
 };

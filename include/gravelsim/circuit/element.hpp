@@ -12,7 +12,7 @@ namespace gravelsim {
 
 class Circuit;
 class Diagnostics;
-class SignalHistory;
+class DelayedSignals;
 
 // What the pre-solve checks need to know of an element's terminals.
 class TopologyGraph {
@@ -49,8 +49,11 @@ struct LinearSignal {
 // accepted solution history.
 struct SourceContext {
     double t = 0;
-    const SignalHistory* history = nullptr;
+    const DelayedSignals* history = nullptr;
     bool operating_point = false;  // a DC operating point, not an instant of a transient
+    // Which time derivative of B(t) to add (0: B itself). Index reduction
+    // needs the derivatives of the sources that fix a state.
+    int derivative = 0;
 };
 
 // One flattened circuit element. Elements only describe themselves: their
@@ -94,6 +97,8 @@ public:
     [[nodiscard]] virtual bool has_sources() const { return false; }
     virtual void add_sources(const SourceContext& /*ctx*/, SourceVector& /*b*/) const {}
     virtual void add_breakpoints(double /*tstart*/, double /*tstop*/, std::vector<double>& /*out*/) const {}
+    // The fastest repetition of the element's sources (Hz), 0 if none.
+    [[nodiscard]] virtual double highest_frequency() const { return 0.0; }
     virtual void describe_topology(TopologyGraph& graph) const = 0;
 
     // Links to elements named on the card (the V source controlling F/H),
@@ -105,7 +110,8 @@ public:
 
     // Current through the element in SPICE's direction (into the first
     // terminal, through the element, out of the second); nullopt if the
-    // element has no single through current.
+    // element has no single through current. An independent current source
+    // honours ctx.derivative (its current is a known time function).
     [[nodiscard]] virtual std::optional<double> current(const SolutionView& s, const SourceContext& ctx) const = 0;
     // False for elements with no single through current (a rigid body):
     // i() and p() of them are refused.

@@ -14,9 +14,23 @@ public:
     // dvalue/dt, exact (right-sided at corners). A displacement source uses
     // it to drive its node's velocity.
     [[nodiscard]] virtual double derivative(double t) const = 0;
+    // d^order/dt^order for order >= 2, exact and right-sided like derivative().
+    // Index reduction differentiates the equations that fix a state (a
+    // capacitor across a voltage source, an inductor in series with a current
+    // source), so a source's derivatives become currents and voltages.
+    [[nodiscard]] virtual double higher_derivative(double t, int order) const = 0;
+    // Any order: 0 is the value itself.
+    [[nodiscard]] double nth_derivative(double t, int order) const {
+        if (order == 0) return value(t);
+        if (order == 1) return derivative(t);
+        return higher_derivative(t, order);
+    }
     // Times in [tstart, tstop] where the function or its slope jumps; the
     // integrator stops exactly there so edges are not smeared.
     [[nodiscard]] virtual std::vector<double> breakpoints(double tstart, double tstop) const { (void)tstart; (void)tstop; return {}; }
+    // The fastest repetition in the function (a SIN's frequency, a periodic
+    // PULSE's 1/PER), 0 if none: a run's step budget grows with the cycles.
+    [[nodiscard]] virtual double highest_frequency() const { return 0.0; }
     // Written form for messages, e.g. "SIN(0 1 50)".
     [[nodiscard]] virtual std::string describe() const = 0;
 };

@@ -15,6 +15,8 @@ public:
     [[nodiscard]] virtual double height(double s) const = 0;
     // dy/ds, exact where the profile is differentiable (one-sided at corners).
     [[nodiscard]] virtual double slope(double s) const = 0;
+    // d^order y/ds^order for order >= 2 (curvature and beyond), right-sided at corners.
+    [[nodiscard]] virtual double higher_derivative(double s, int order) const = 0;
     // Distances in [s0, s1] where the profile or its slope has a corner.
     [[nodiscard]] virtual std::vector<double> corners(double s0, double s1) const { (void)s0; (void)s1; return {}; }
     [[nodiscard]] virtual std::string describe() const = 0;

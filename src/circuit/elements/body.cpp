@@ -31,7 +31,8 @@ public:
     }
     bool has_sources() const override { return front_weight_ != 0.0 || rear_weight_ != 0.0; }
     // The weight is constant: the same at the operating point and in a transient; no AC part.
-    void add_sources(const SourceContext&, SourceVector& b) const override {
+    void add_sources(const SourceContext& ctx, SourceVector& b) const override {
+        if (ctx.derivative != 0) return;
         b.add(front_, -front_weight_);
         b.add(rear_, -rear_weight_);
     }

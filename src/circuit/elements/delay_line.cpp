@@ -14,7 +14,9 @@
 #include <fmt/format.h>
 
 #include "builders.hpp"
-#include "gravelsim/analysis/signal_history.hpp"
+#include <stdexcept>
+
+#include "gravelsim/circuit/delayed_signals.hpp"
 #include "gravelsim/util/suggest.hpp"
 
 namespace gravelsim::elements {
@@ -211,12 +213,21 @@ public:
     void add_sources(const SourceContext& ctx, SourceVector& b) const override {
         double value = 0.0;
         if (delay_ > 0 && ctx.history != nullptr) {
-            // Before t = delay the delayed input holds its initial value.
-            const double past = std::max(ctx.t - delay_, 0.0);
-            value += ctx.history->value(*this, past) + source_part(past);
+            if (ctx.derivative > 1) {
+                throw std::domain_error(fmt::format("{}: the network would need time derivative {} of this delay "
+                                                    "line's output, and its history only gives the first",
+                                                    name(), ctx.derivative));
+            }
+            // Before t = delay the delayed input holds its initial value (a constant: no rate).
+            const double past = ctx.t - delay_;
+            if (ctx.derivative == 0) {
+                value += ctx.history->value(*this, std::max(past, 0.0)) + source_part(std::max(past, 0.0));
+            } else if (past >= 0.0) {
+                value += ctx.history->rate(*this, past) + source_part(past, 1);
+            }
         } else {
             // No history: the DC operating point, whose state part is in stamp_dc_extra().
-            value += source_part(ctx.t);
+            value += source_part(ctx.t, ctx.derivative);
         }
         value *= gain_;
         if (output_ == Output::current) b.current(b_, a_, value);
@@ -279,10 +290,11 @@ public:
     }
 
 private:
-    double source_part(double t) const {
+    // The sensed source's own current (or its time derivative), known exactly at every time.
+    double source_part(double t, int derivative = 0) const {
         if (sense_.source == nullptr) return 0.0;
         SolutionView none;
-        return sense_.source_gain * sense_.source->current(none, SourceContext{t, nullptr}).value_or(0.0);
+        return sense_.source_gain * sense_.source->current(none, SourceContext{t, nullptr, false, derivative}).value_or(0.0);
     }
 
     Output output_;

@@ -16,12 +16,13 @@ public:
     bool has_sources() const override { return true; }
     void add_sources(const SourceContext& ctx, SourceVector& b) const override {
         if (ctx.operating_point && spec_.drives_displacement) return;
-        b.add(k_, spec_.transient->value(ctx.t));
+        b.add(k_, spec_.transient->nth_derivative(ctx.t, ctx.derivative));
     }
     void add_breakpoints(double t0, double t1, std::vector<double>& out) const override {
         auto bp = spec_.transient->breakpoints(t0, t1);
         out.insert(out.end(), bp.begin(), bp.end());
     }
+    double highest_frequency() const override { return spec_.transient->highest_frequency(); }
     void add_ac_sources(double omega, std::span<Complex> b) const override {
         b[static_cast<std::size_t>(k_)] += spec_.ac_phasor(omega);
     }
@@ -48,12 +49,13 @@ public:
     void stamp(Stamper&) const override {}
     bool has_sources() const override { return true; }
     void add_sources(const SourceContext& ctx, SourceVector& b) const override {
-        b.current(a_, b_, spec_.transient->value(ctx.t));
+        b.current(a_, b_, spec_.transient->nth_derivative(ctx.t, ctx.derivative));
     }
     void add_breakpoints(double t0, double t1, std::vector<double>& out) const override {
         auto bp = spec_.transient->breakpoints(t0, t1);
         out.insert(out.end(), bp.begin(), bp.end());
     }
+    double highest_frequency() const override { return spec_.transient->highest_frequency(); }
     void add_ac_sources(double omega, std::span<Complex> b) const override {
         const Complex p = spec_.ac_phasor(omega);
         if (a_ != ground) b[static_cast<std::size_t>(a_)] -= p;
@@ -64,8 +66,10 @@ public:
         g.touches(a_, *this);
         g.touches(b_, *this);
     }
+    // At the context's derivative order, so that a delay line sensing this
+    // source can differentiate its own output exactly.
     std::optional<double> current(const SolutionView&, const SourceContext& ctx) const override {
-        return spec_.transient->value(ctx.t);
+        return spec_.transient->nth_derivative(ctx.t, ctx.derivative);
     }
     std::optional<LinearSignal> linear_current() const override { return LinearSignal{{}, this, 1.0}; }
     std::pair<Unknown, Unknown> terminals() const override { return {a_, b_}; }

@@ -16,7 +16,9 @@ public:
     void describe_topology(TopologyGraph& g) const override { g.capacitive(node_, ground, *this); }
     bool has_sources() const override { return true; }
     // Constant in time: the same at the operating point and in a transient; no AC part.
-    void add_sources(const SourceContext&, SourceVector& b) const override { b.add(node_, -m_ * g_); }
+    void add_sources(const SourceContext& ctx, SourceVector& b) const override {
+        if (ctx.derivative == 0) b.add(node_, -m_ * g_);
+    }
     // The net force accelerating the mass (weight included), m dv/dt, as for a plain mass.
     std::optional<double> current(const SolutionView& s, const SourceContext&) const override {
         return m_ * s.rate(node_);

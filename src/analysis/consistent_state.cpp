@@ -1,0 +1,211 @@
+#include "consistent_state.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "gravelsim/analysis/simulation_error.hpp"
+
+namespace gravelsim {
+namespace {
+
+using SparseLu = Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>>;
+
+// C[rows, cols] as a square sparse matrix.
+Eigen::SparseMatrix<double> submatrix(const LinearDae& dae, const std::vector<int>& rows, const std::vector<int>& cols) {
+    std::vector<int> row_slot(dae.size(), -1);
+    for (std::size_t k = 0; k < rows.size(); ++k) row_slot[static_cast<std::size_t>(rows[k])] = static_cast<int>(k);
+    std::vector<Eigen::Triplet<double>> triplets;
+    const auto& starts = dae.column_starts();
+    const auto& row_index = dae.row_indices();
+    const auto& c = dae.c_values();
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+        const auto j = static_cast<std::size_t>(cols[k]);
+        for (int s = starts[j]; s < starts[j + 1]; ++s) {
+            int r = row_slot[static_cast<std::size_t>(row_index[static_cast<std::size_t>(s)])];
+            if (r >= 0 && c[static_cast<std::size_t>(s)] != 0.0) triplets.emplace_back(r, static_cast<int>(k), c[static_cast<std::size_t>(s)]);
+        }
+    }
+    const auto n = static_cast<Eigen::Index>(rows.size());
+    Eigen::SparseMatrix<double> m(n, n);
+    m.setFromTriplets(triplets.begin(), triplets.end());
+    m.makeCompressed();
+    return m;
+}
+
+void factorise(SparseLu& lu, const Eigen::SparseMatrix<double>& m, const char* what) {
+    if (m.rows() == 0) return;
+    lu.compute(m);
+    if (lu.info() != Eigen::Success)
+        throw SimulationError(fmt::format("the transient analysis could not factorise {} ({}x{})", what, m.rows(), m.cols()));
+}
+
+// A particular solution u of C u = r on the pivot block of C (zero off its
+// pivot columns); r must lie in C's range.
+class PivotSolve {
+public:
+    PivotSolve(const LinearDae& dae, const RankStructure& c) : rows_(c.pivot_rows), cols_(c.pivot_cols) {
+        factorise(lu_, submatrix(dae, rows_, cols_), "the capacitance/inductance block");
+        rhs_.resize(static_cast<Eigen::Index>(rows_.size()));
+    }
+    void solve(std::span<const double> r, std::span<double> u) {
+        std::fill(u.begin(), u.end(), 0.0);
+        if (rows_.empty()) return;
+        for (std::size_t k = 0; k < rows_.size(); ++k) rhs_[static_cast<Eigen::Index>(k)] = r[static_cast<std::size_t>(rows_[k])];
+        Eigen::VectorXd x = lu_.solve(rhs_);
+        for (std::size_t k = 0; k < cols_.size(); ++k) u[static_cast<std::size_t>(cols_[k])] = x[static_cast<Eigen::Index>(k)];
+    }
+
+private:
+    std::vector<int> rows_, cols_;
+    SparseLu lu_;
+    Eigen::VectorXd rhs_;
+};
+
+// r = f - G z over every row.
+void residual_of(const LinearDae& dae, std::span<const double> f, std::span<const double> z, std::span<double> r) {
+    const auto& starts = dae.row_starts();
+    const auto& columns = dae.row_columns();
+    const auto& g = dae.row_g();
+    for (std::size_t i = 0; i < dae.size(); ++i) {
+        double v = f[i];
+        for (int k = starts[i]; k < starts[i + 1]; ++k)
+            v -= g[static_cast<std::size_t>(k)] * z[static_cast<std::size_t>(columns[static_cast<std::size_t>(k)])];
+        r[i] = v;
+    }
+}
+
+}  // namespace
+
+struct ConsistentState::Factorised {
+    SparseLu m;
+    std::unique_ptr<PivotSolve> rates;
+};
+
+ConsistentState::ConsistentState(const MnaSystem& system, const TransientForm& form)
+    : system_(system), form_(form), sources_(system, form), w_(form.structure().w()), v_(form.structure().v()),
+      factorised_(std::make_unique<Factorised>()), f_(form.size(), 0.0) {
+    const DaeStructure& s = form.structure();
+    Eigen::SparseMatrix<double> m = s.m;
+    m.makeCompressed();
+    factorise(factorised_->m, m, "the algebraic equations");
+    factorised_->rates = std::make_unique<PivotSolve>(form.dae(), s.c);
+    b_.resize(static_cast<Eigen::Index>(w_.size()));
+
+    // The impulse responses of the original network, one per hidden constraint.
+    if (form.hidden().empty()) return;
+    const DaeStructure& o = form.original_structure();
+    const LinearDae& dae0 = system.dae();
+    const std::size_t n0 = system.size();
+    PivotSolve c0(dae0, o.c);
+    std::vector<double> rhs(n0), u(n0);
+    const auto& starts = dae0.column_starts();
+    const auto& rows = dae0.row_indices();
+    const auto& g = dae0.g_values();
+    for (const SparseVec& y : o.m_rank.right_null) {
+        std::fill(rhs.begin(), rhs.end(), 0.0);
+        for (const auto& [q, yq] : y) {
+            for (const auto& [j, vj] : o.v()[static_cast<std::size_t>(q)]) {
+                for (int k = starts[static_cast<std::size_t>(j)]; k < starts[static_cast<std::size_t>(j) + 1]; ++k)
+                    rhs[static_cast<std::size_t>(rows[static_cast<std::size_t>(k)])] -= g[static_cast<std::size_t>(k)] * yq * vj;
+            }
+        }
+        c0.solve(rhs, u);
+        impulse_response_.emplace_back(Eigen::Map<Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(n0)));
+    }
+    const auto& hidden = form.hidden();
+    Eigen::MatrixXd s_matrix(static_cast<Eigen::Index>(hidden.size()), static_cast<Eigen::Index>(impulse_response_.size()));
+    for (std::size_t p = 0; p < hidden.size(); ++p)
+        for (std::size_t q = 0; q < impulse_response_.size(); ++q) {
+            double sum = 0.0;
+            for (const auto& [j, h] : hidden[p].row) sum += h * impulse_response_[q][j];
+            s_matrix(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(q)) = sum;
+        }
+    impulse_lu_.compute(s_matrix);
+    if (!impulse_lu_.isInvertible()) impulse_response_.clear();  // no impulse restores them: project only
+}
+
+ConsistentState::~ConsistentState() = default;
+
+void ConsistentState::correct(std::span<const double> rhs, std::span<double> values) {
+    if (w_.empty()) return;
+    const LinearDae& dae = form_.dae();
+    const auto& starts = dae.row_starts();
+    const auto& columns = dae.row_columns();
+    const auto& g = dae.row_g();
+    for (std::size_t l = 0; l < w_.size(); ++l) {
+        double sum = 0.0;
+        for (const auto& [i, wi] : w_[l]) {
+            double r = rhs[static_cast<std::size_t>(i)];
+            for (int k = starts[static_cast<std::size_t>(i)]; k < starts[static_cast<std::size_t>(i) + 1]; ++k)
+                r -= g[static_cast<std::size_t>(k)] * values[static_cast<std::size_t>(columns[static_cast<std::size_t>(k)])];
+            sum += wi * r;
+        }
+        b_[static_cast<Eigen::Index>(l)] = sum;
+    }
+    Eigen::VectorXd c = factorised_->m.solve(b_);
+    for (std::size_t q = 0; q < v_.size(); ++q)
+        for (const auto& [j, vj] : v_[q]) values[static_cast<std::size_t>(j)] += vj * c[static_cast<Eigen::Index>(q)];
+}
+
+void ConsistentState::project(double t, const DelayedSignals* history, std::span<double> z) {
+    if (w_.empty()) return;
+    sources_.evaluate(t, history, 0, f_);
+    correct(f_, z);
+}
+
+void ConsistentState::project_rates(double t, const DelayedSignals* history, std::span<double> zdot) {
+    if (w_.empty()) return;
+    sources_.evaluate(t, history, 1, f_);
+    correct(f_, zdot);
+}
+
+void ConsistentState::apply_jump(double t, const DelayedSignals* history, std::span<double> x) {
+    const auto& hidden = form_.hidden();
+    Eigen::VectorXd b(static_cast<Eigen::Index>(hidden.size()));
+    for (std::size_t p = 0; p < hidden.size(); ++p) {
+        double v = sources_.combine(hidden[p].rhs, t, history, 0);
+        for (const auto& [j, h] : hidden[p].row) v -= h * x[static_cast<std::size_t>(j)];
+        b[static_cast<Eigen::Index>(p)] = v;
+    }
+    Eigen::VectorXd mu = impulse_lu_.solve(b);
+    for (std::size_t q = 0; q < impulse_response_.size(); ++q)
+        for (std::size_t j = 0; j < x.size(); ++j) x[j] += mu[static_cast<Eigen::Index>(q)] * impulse_response_[q][static_cast<Eigen::Index>(j)];
+}
+
+std::vector<int> ConsistentState::restart(double t, const DelayedSignals* history, std::span<double> z,
+                                          std::span<double> zdot) {
+    const std::size_t n0 = form_.original_size();
+    std::vector<double> before(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(n0));
+    if (!impulse_response_.empty()) apply_jump(t, history, z.first(n0));
+    std::fill(z.begin() + static_cast<std::ptrdiff_t>(n0), z.end(), 0.0);
+    project(t, history, z);
+    // z' from the differential equations C z' = f - G z, then its V-part
+    // from the differentiated algebraic ones.
+    sources_.evaluate(t, history, 0, f_);
+    std::vector<double> r(z.size());
+    residual_of(form_.dae(), f_, z, r);
+    factorised_->rates->solve(r, zdot);
+    project_rates(t, history, zdot);
+    // A charge or flux (a row of C x) that moved is a jump of a state; the
+    // algebraic unknowns, and the common mode of a floating capacitor, move
+    // freely and are not reported.
+    std::vector<int> jumped;
+    const LinearDae& dae0 = system_.dae();
+    const auto& starts = dae0.row_starts();
+    const auto& columns = dae0.row_columns();
+    const auto& c = dae0.row_c();
+    for (std::size_t i = 0; i < n0; ++i) {
+        double change = 0.0, scale = 0.0;
+        for (int k = starts[i]; k < starts[i + 1]; ++k) {
+            const auto j = static_cast<std::size_t>(columns[static_cast<std::size_t>(k)]);
+            const double ck = c[static_cast<std::size_t>(k)];
+            change += ck * (z[j] - before[j]);
+            scale += std::abs(ck) * (std::abs(z[j]) + std::abs(before[j]));
+        }
+        if (std::abs(change) > 1e-9 * scale) jumped.push_back(static_cast<int>(i));
+    }
+    return jumped;
+}
+
+}  // namespace gravelsim

@@ -1,0 +1,436 @@
+// The transient of a network with states: SUNDIALS IDAS integrates the
+// TransientForm (index 1 by construction), started and restarted at every
+// source corner from states made consistent by ConsistentState, with every
+// output row projected onto the network's algebraic equations.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numeric>
+
+#include <fmt/format.h>
+#include <idas/idas.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "consistent_state.hpp"
+#include "gravelsim/analysis/signal_history.hpp"
+#include "gravelsim/analysis/simulation_error.hpp"
+#include "gravelsim/analysis/stop_request.hpp"
+#include "gravelsim/sundials/handles.hpp"
+#include "source_terms.hpp"
+#include "transient_runs.hpp"
+#include "transient_support.hpp"
+
+namespace gravelsim {
+namespace {
+
+using sundials::check;
+
+// ngspice's reltol bounds each step's truncation error while ngspice also
+// caps steps at TSTEP; IDA's rtol bounds the local error of variable-order
+// BDF with unbounded steps, which lets phase error build up over hundreds of
+// forcing periods. Measured on the half-car network (10 s at 80 Hz), IDA
+// needs rtol = reltol * 1e-4 to beat ngspice's accuracy at the same options
+// (8e-5 against 2e-4 of the peak), for only ~2x the steps of rtol = reltol.
+constexpr double ida_rtol_per_reltol = 1e-4;
+
+// Dense LU beats KLU's bookkeeping on tiny systems; above this, sparsity wins.
+constexpr std::size_t dense_size_limit = 60;
+
+// State shared with the C callbacks through IDA's user-data pointer.
+struct CallbackState {
+    const LinearDae& dae;
+    SourceTerms& sources;
+    const SignalHistory* history;
+    const Circuit& circuit;
+    OriginalRates& rates;
+    std::size_t n0;
+    std::string failure;      // message of an exception caught in a callback
+    std::string ida_message;  // the last message IDA's error handler produced
+    std::vector<sunindextype> sparse_starts;
+    std::vector<sunindextype> sparse_rows;
+};
+
+// Callbacks are no-throw trampolines: an exception is kept and reported as an
+// unrecoverable failure (-1), never allowed to unwind through C frames.
+int residual_callback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* user) noexcept {
+    auto* state = static_cast<CallbackState*>(user);
+    try {
+        const auto n = state->dae.size();
+        std::span<double> out(N_VGetArrayPointer(r), n);
+        state->sources.evaluate(t, state->history, 0, out);
+        state->dae.residual_from({N_VGetArrayPointer(y), n}, {N_VGetArrayPointer(yp), n}, out);
+        return 0;
+    } catch (const std::exception& e) {
+        state->failure = e.what();
+    } catch (...) {
+        state->failure = "unknown exception in the residual";
+    }
+    return -1;
+}
+
+int quadrature_callback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector q, void* user) noexcept {
+    auto* state = static_cast<CallbackState*>(user);
+    try {
+        const auto n = state->dae.size();
+        std::span<const double> z(N_VGetArrayPointer(y), n);
+        const auto& integrands = state->circuit.integrands;
+        SolutionView view{t, z.first(state->n0), state->rates.of(z, {N_VGetArrayPointer(yp), n}), {}};
+        SourceContext ctx{t, state->history};
+        double* out = N_VGetArrayPointer(q);
+        for (std::size_t i = 0; i < integrands.size(); ++i) out[i] = integrands[i]->value(view, ctx);
+        return 0;
+    } catch (const std::exception& e) {
+        state->failure = e.what();
+    } catch (...) {
+        state->failure = "unknown exception in a quadrature";
+    }
+    return -1;
+}
+
+int dense_jacobian_callback(sunrealtype, sunrealtype cj, N_Vector, N_Vector, N_Vector, SUNMatrix jac, void* user,
+                            N_Vector, N_Vector, N_Vector) noexcept {
+    const auto* state = static_cast<CallbackState*>(user);
+    const LinearDae& dae = state->dae;
+    const auto& starts = dae.column_starts();
+    const auto& rows = dae.row_indices();
+    const auto& g = dae.g_values();
+    const auto& c = dae.c_values();
+    SUNMatZero(jac);
+    for (std::size_t j = 0; j < dae.size(); ++j) {
+        sunrealtype* column = SUNDenseMatrix_Column(jac, static_cast<sunindextype>(j));
+        for (int s = starts[j]; s < starts[j + 1]; ++s) {
+            auto slot = static_cast<std::size_t>(s);
+            column[rows[slot]] = g[slot] + cj * c[slot];
+        }
+    }
+    return 0;
+}
+
+// The pattern is fixed for the run, so KLU keeps its symbolic analysis;
+// only the values change: G + cj*C slot by slot.
+int sparse_jacobian_callback(sunrealtype, sunrealtype cj, N_Vector, N_Vector, N_Vector, SUNMatrix jac, void* user,
+                             N_Vector, N_Vector, N_Vector) noexcept {
+    const auto* state = static_cast<CallbackState*>(user);
+    const auto& g = state->dae.g_values();
+    const auto& c = state->dae.c_values();
+    // IDA zeroes the matrix, pattern included, before calling us.
+    std::copy(state->sparse_starts.begin(), state->sparse_starts.end(), SUNSparseMatrix_IndexPointers(jac));
+    std::copy(state->sparse_rows.begin(), state->sparse_rows.end(), SUNSparseMatrix_IndexValues(jac));
+    sunrealtype* values = SUNSparseMatrix_Data(jac);
+    for (std::size_t s = 0; s < g.size(); ++s) values[s] = g[s] + cj * c[s];
+    return 0;
+}
+
+void error_handler(int, const char* module, const char* function, char* message, void* user) noexcept {
+    auto* state = static_cast<CallbackState*>(user);
+    state->ida_message = fmt::format("{} in {}: {}", module, function, message);
+}
+
+struct LinearSolverSetup {
+    std::unique_ptr<sundials::Matrix> matrix;
+    std::unique_ptr<sundials::LinearSolver> solver;
+    std::string name;
+};
+
+LinearSolverSetup make_linear_solver(const LinearDae& dae, SolverChoice choice, sundials::Vector& y,
+                                     const sundials::Context& ctx, CallbackState& state) {
+    const auto n = static_cast<sunindextype>(dae.size());
+    bool dense = choice == SolverChoice::dense ||
+                 (choice == SolverChoice::automatic && dae.size() <= dense_size_limit);
+    LinearSolverSetup setup;
+    if (dense) {
+        setup.matrix = std::make_unique<sundials::Matrix>(SUNDenseMatrix(n, n, ctx.get()));
+        setup.solver = std::make_unique<sundials::LinearSolver>(SUNLinSol_Dense(y.get(), setup.matrix->get(), ctx.get()));
+        setup.name = "dense";
+        return setup;
+    }
+    const auto nnz = static_cast<sunindextype>(std::max<std::size_t>(dae.nonzeros(), 1));
+    setup.matrix = std::make_unique<sundials::Matrix>(SUNSparseMatrix(n, n, nnz, CSC_MAT, ctx.get()));
+    state.sparse_starts.assign(dae.column_starts().begin(), dae.column_starts().end());
+    state.sparse_rows.assign(dae.row_indices().begin(), dae.row_indices().end());
+    setup.solver = std::make_unique<sundials::LinearSolver>(SUNLinSol_KLU(y.get(), setup.matrix->get(), ctx.get()));
+    setup.name = "klu";
+    return setup;
+}
+
+class Run {
+public:
+    Run(const MnaSystem& sys, const TransientForm& form, const AnalysisSpec& spec)
+        : sys_(sys), form_(form), dae_(form.dae()), spec_(spec), tran_(*spec.tran), n_(form.size()),
+          n0_(form.original_size()), quadratures_(sys.circuit().integrands.size()), y_(n_, ctx_), yp_(n_, ctx_),
+          out_(n_, ctx_), out_rate_(n_, ctx_), id_(n_, ctx_), atol_(n_, ctx_),
+          q_(std::max<std::size_t>(quadratures_, 1), ctx_), q_out_(std::max<std::size_t>(quadratures_, 1), ctx_),
+          ida_(ctx_), sources_(sys, form), rates_(form), state_{dae_, sources_, &history_, sys.circuit(), rates_, n0_,
+                                                              {}, {}, {}, {}},
+          consistent_(sys, form) {
+        for (const auto& e : sys.circuit().elements()) {
+            if (auto d = e->delay_spec()) history_.add_channel(*e, *d->sense, d->delay);
+        }
+    }
+
+    TransientStats execute(const std::vector<double>& x0, TransientSink& sink, const StopRequest* stop) {
+        grid_ = output_grid(tran_);
+        breakpoints_ = sys_.breakpoints(0.0, tran_.tstop);
+        std::copy(x0.begin(), x0.end(), y_.data().begin());
+        // Delayed sources read the initial state while it is made consistent.
+        record_history(0.0, y_.data(), yp_.data());
+        restart(0.0);
+        record_history(0.0, y_.data(), yp_.data());
+
+        void* mem = ida_.get();
+        check(IDASetErrHandlerFn(mem, error_handler, &state_), "IDASetErrHandlerFn");
+        check(IDAInit(mem, residual_callback, 0.0, y_.get(), yp_.get()), "IDAInit");
+        check(IDASetUserData(mem, &state_), "IDASetUserData");
+        set_tolerances();
+        auto linear = make_linear_solver(dae_, spec_.options.solver, y_, ctx_, state_);
+        stats_.linear_solver = linear.name;
+        check(IDASetLinearSolver(mem, linear.solver->get(), linear.matrix->get()), "IDASetLinearSolver");
+        check(IDASetJacFn(mem, linear.name == "dense" ? dense_jacobian_callback : sparse_jacobian_callback),
+              "IDASetJacFn");
+        const bool suppress = set_error_test_mask();
+        check(IDASetSuppressAlg(mem, suppress ? SUNTRUE : SUNFALSE), "IDASetSuppressAlg");
+        max_steps_ = step_budget(sys_, spec_, grid_.size(), breakpoints_.size());
+        check(IDASetMaxNumSteps(mem, max_steps_), "IDASetMaxNumSteps");
+        // A step longer than the shortest delay would need delayed values
+        // from inside the step itself, which the history does not have yet.
+        double max_step = tran_.tmax.value_or(0.0);
+        if (!history_.empty()) max_step = max_step > 0 ? std::min(max_step, history_.shortest_delay()) : history_.shortest_delay();
+        if (max_step > 0) check(IDASetMaxStep(mem, max_step), "IDASetMaxStep");
+        if (quadratures_ > 0) {
+            check(IDAQuadInit(mem, quadrature_callback, q_.get()), "IDAQuadInit");
+            // The integrals (displacements, energies) have an error test of
+            // their own: without it a free mass under a constant force, whose
+            // velocity IDA integrates exactly with ever longer first-order
+            // steps, gets a displacement 30-45 % off. The absolute floor
+            // 1e-3 * vntol (1 nm at default) was measured on the study's half
+            // car: passive zc within 2.8e-5, the active car's micrometre zc
+            // within 5.3e-4 of a tight reference; a tighter floor only added
+            // steps and made that drift worse.
+            check(IDAQuadSStolerances(mem, spec_.options.reltol * ida_rtol_per_reltol, 1e-3 * spec_.options.vntol),
+                  "IDAQuadSStolerances");
+            check(IDASetQuadErrCon(mem, SUNTRUE), "IDASetQuadErrCon");
+        }
+        // IDA's own first guess is a fraction of the whole span, far too long
+        // for a network starting from rest under tight tolerances.
+        check(IDASetInitStep(mem, initial_step()), "IDASetInitStep");
+
+        throw_if_stopped(stop, 0.0);
+        while (next_row_ < grid_.size() && grid_[next_row_] <= 0.0) emit_current(sink, 0.0);
+
+        std::size_t next_break = 0;
+        set_stop(0.0, next_break);
+        long steps_taken = 0;
+        while (next_row_ < grid_.size()) {
+            double reached = 0.0;
+            int flag = IDASolve(mem, tran_.tstop, &reached, y_.get(), yp_.get(), IDA_ONE_STEP);
+            if (flag < 0) fail(flag, "IDASolve");
+            record_history(reached, y_.data(), yp_.data());
+            while (next_row_ < grid_.size() && grid_[next_row_] <= reached) emit_interpolated(sink, grid_[next_row_]);
+            // Both stops come once the step's rows are out, so a kept partial
+            // table has every row up to the time reached.
+            // IDASetMaxNumSteps limits the steps of one IDASolve call, and in
+            // IDA_ONE_STEP mode every call is one step: the run counts them.
+            if (++steps_taken > max_steps_) {
+                std::string reason = fmt::format("it needs more than {} steps ({})", max_steps_,
+                                                 spec_.options.max_steps_given ? ".options maxsteps"
+                                                                               : "the run's step budget; .options maxsteps raises it");
+                throw SimulationError(fmt::format("transient analysis stopped at t = {:.9g} s: {}", reached, reason),
+                                      reached, reason);
+            }
+            // One relaxed atomic load per step.
+            throw_if_stopped(stop, reached);
+            if (flag == IDA_TSTOP_RETURN && next_row_ < grid_.size()) {
+                // A source corner: restart at low order so the kink is not smeared.
+                accumulate_stats();
+                restart(reached);
+                record_history(reached, y_.data(), yp_.data());
+                check(IDAReInit(mem, reached, y_.get(), yp_.get()), "IDAReInit");
+                if (quadratures_ > 0) {
+                    double tq = 0.0;
+                    check(IDAGetQuad(mem, &tq, q_.get()), "IDAGetQuad");
+                    check(IDAQuadReInit(mem, q_.get()), "IDAQuadReInit");
+                }
+                while (next_break < breakpoints_.size() && breakpoints_[next_break] <= reached) ++next_break;
+                set_stop(reached, next_break);
+            }
+        }
+        accumulate_stats();
+        if (jump_count_ > 1)
+            stats_.warnings.push_back(fmt::format("the sources forced state jumps at {} instants in all (see above)",
+                                                  jump_count_));
+        return stats_;
+    }
+
+private:
+    void set_tolerances() {
+        auto atol = atol_.data();
+        for (std::size_t i = 0; i < n_; ++i) {
+            // A dummy derivative takes the tolerance of the unknown it differentiates.
+            std::size_t of = i;
+            if (i >= n0_) {
+                const auto& dummy = form_.dummy_of();
+                auto it = std::find(dummy.begin(), dummy.end(), static_cast<int>(i));
+                of = static_cast<std::size_t>(it - dummy.begin());
+                while (of >= n0_) {
+                    it = std::find(dummy.begin(), dummy.end(), static_cast<int>(of));
+                    of = static_cast<std::size_t>(it - dummy.begin());
+                }
+            }
+            atol[i] = sys_.circuit().is_node(static_cast<Unknown>(of)) ? spec_.options.vntol : spec_.options.abstol;
+        }
+        check(IDASVtolerances(ida_.get(), spec_.options.reltol * ida_rtol_per_reltol, atol_.get()), "IDASVtolerances");
+    }
+
+    // Which unknowns the error test covers. Algebraic unknowns follow the
+    // states exactly (every output row is projected onto the network), so
+    // testing them only costs steps, except where something reads them
+    // between steps: the signals a delay line senses, whose history must
+    // resolve them. Returns whether any unknown is left out.
+    bool set_error_test_mask() {
+        std::vector<double> tested = dae_.differential();
+        for (const auto& e : sys_.circuit().elements()) {
+            auto d = e->delay_spec();
+            if (!d) continue;
+            for (const auto& [u, factor] : d->sense->terms)
+                if (u != ground && factor != 0.0) tested[static_cast<std::size_t>(u)] = 1.0;
+        }
+        std::copy(tested.begin(), tested.end(), id_.data().begin());
+        check(IDASetId(ida_.get(), id_.get()), "IDASetId");
+        const bool any_tested = std::any_of(tested.begin(), tested.end(), [](double d) { return d != 0.0; });
+        const bool any_untested = std::any_of(tested.begin(), tested.end(), [](double d) { return d == 0.0; });
+        return any_tested && any_untested;
+    }
+
+    double initial_step() const {
+        double h = 1e-4 * tran_.tstep;
+        if (tran_.tmax) h = std::min(h, *tran_.tmax);
+        return h;
+    }
+
+    void set_stop(double t, std::size_t next_break) {
+        double stop = next_break < breakpoints_.size() ? breakpoints_[next_break] : tran_.tstop;
+        if (stop > t) check(IDASetStopTime(ida_.get(), stop), "IDASetStopTime");
+    }
+
+    void record_history(double t, std::span<const double> y, std::span<const double> yp) {
+        if (history_.empty()) return;
+        history_.record(t, y.first(n0_), rates_.of(y, yp));
+    }
+
+    // The state just after t, consistent with the network and the sources there.
+    void restart(double t) {
+        std::vector<int> jumped = consistent_.restart(t, &history_, y_.data(), yp_.data());
+        if (jumped.empty()) return;
+        if (jump_count_++ == 0) stats_.warnings.push_back(jump_warning(sys_.circuit(), t, jumped));
+    }
+
+    void emit_current(TransientSink& sink, double t) {
+        std::span<const double> z = y_.data();
+        // Every integral starts at zero: displacements are measured from the initial position.
+        SolutionView view{t, z.first(n0_), sink.needs_rates() ? rates_.of(z, yp_.data()) : std::span<const double>{},
+                          std::span<const double>(q_.data().data(), quadratures_)};
+        sink.row(view, SourceContext{t, &history_});
+        ++next_row_;
+        ++stats_.rows;
+    }
+
+    void emit_interpolated(TransientSink& sink, double t) {
+        check(IDAGetDky(ida_.get(), t, 0, out_.get()), "IDAGetDky");
+        consistent_.project(t, &history_, out_.data());
+        std::span<const double> rates;
+        if (sink.needs_rates()) {
+            check(IDAGetDky(ida_.get(), t, 1, out_rate_.get()), "IDAGetDky");
+            consistent_.project_rates(t, &history_, out_rate_.data());
+            rates = rates_.of(out_.data(), out_rate_.data());
+        }
+        std::span<const double> integrals;
+        if (quadratures_ > 0) {
+            check(IDAGetQuadDky(ida_.get(), t, 0, q_out_.get()), "IDAGetQuadDky");
+            integrals = std::span<const double>(q_out_.data().data(), quadratures_);
+        }
+        SolutionView view{t, std::span<const double>(out_.data()).first(n0_), rates, integrals};
+        sink.row(view, SourceContext{t, &history_});
+        ++next_row_;
+        ++stats_.rows;
+    }
+
+    void accumulate_stats() {
+        long v = 0;
+        if (IDAGetNumSteps(ida_.get(), &v) >= 0) stats_.steps += v;
+        if (IDAGetNumResEvals(ida_.get(), &v) >= 0) stats_.residual_evaluations += v;
+        if (IDAGetNumJacEvals(ida_.get(), &v) >= 0) stats_.jacobian_evaluations += v;
+        if (IDAGetNumErrTestFails(ida_.get(), &v) >= 0) stats_.error_test_failures += v;
+        if (IDAGetNumNonlinSolvConvFails(ida_.get(), &v) >= 0) stats_.nonlinear_failures += v;
+    }
+
+    [[noreturn]] void fail(int flag, const char* call) {
+        double t = 0.0;
+        IDAGetCurrentTime(ida_.get(), &t);
+        const char* flag_name = IDAGetReturnFlagName(flag);
+        std::string reason = flag_name != nullptr ? flag_name : "unknown";
+        std::free(const_cast<char*>(flag_name));
+        std::string detail = !state_.failure.empty() ? state_.failure : state_.ida_message;
+        std::string cause = fmt::format("{} returned {}{}{}; {}", call, reason, detail.empty() ? "" : " (",
+                                        detail.empty() ? "" : detail + ")", worst_unknowns());
+        throw SimulationError(fmt::format("transient analysis failed at t = {:.9g} s: {}", t, cause), t, cause);
+    }
+
+    std::string unknown_name(std::size_t i) const {
+        if (i < n0_) return sys_.circuit().unknown_name(static_cast<Unknown>(i));
+        const auto& dummy = form_.dummy_of();
+        auto it = std::find(dummy.begin(), dummy.end(), static_cast<int>(i));
+        return "d/dt " + unknown_name(static_cast<std::size_t>(it - dummy.begin()));
+    }
+
+    // The unknowns whose estimated local errors weigh most against their tolerances.
+    std::string worst_unknowns() {
+        sundials::Vector weights(n_, ctx_), errors(n_, ctx_);
+        if (IDAGetErrWeights(ida_.get(), weights.get()) < 0 || IDAGetEstLocalErrors(ida_.get(), errors.get()) < 0)
+            return "no error estimates available";
+        std::vector<std::size_t> order(n_);
+        std::iota(order.begin(), order.end(), 0);
+        auto w = weights.data();
+        auto e = errors.data();
+        auto score = [&](std::size_t i) { return std::abs(w[i] * e[i]); };
+        std::sort(order.begin(), order.end(), [&](auto a, auto b) { return score(a) > score(b); });
+        std::string names;
+        for (std::size_t k = 0; k < std::min<std::size_t>(3, n_); ++k) names += (k ? ", " : "") + unknown_name(order[k]);
+        return "largest local errors in " + names;
+    }
+
+    const MnaSystem& sys_;
+    const TransientForm& form_;
+    const LinearDae& dae_;
+    const AnalysisSpec& spec_;
+    const TranSpec& tran_;
+    std::size_t n_;
+    std::size_t n0_;
+    std::size_t quadratures_;
+    sundials::Context ctx_;
+    sundials::Vector y_, yp_, out_, out_rate_, id_, atol_, q_, q_out_;
+    sundials::IdaMemory ida_;
+    SignalHistory history_;
+    SourceTerms sources_;
+    OriginalRates rates_;
+    CallbackState state_;
+    ConsistentState consistent_;
+    std::vector<double> grid_;
+    std::vector<double> breakpoints_;
+    std::size_t next_row_ = 0;
+    long max_steps_ = 0;
+    int jump_count_ = 0;
+    TransientStats stats_;
+};
+
+}  // namespace
+
+TransientStats integrate_with_ida(const MnaSystem& system, const TransientForm& form, const AnalysisSpec& spec,
+                                  const std::vector<double>& start, TransientSink& sink, const StopRequest* stop) {
+    Run run(system, form, spec);
+    return run.execute(start, sink, stop);
+}
+
+}  // namespace gravelsim

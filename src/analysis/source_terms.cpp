@@ -1,0 +1,58 @@
+#include "source_terms.hpp"
+
+#include <algorithm>
+
+namespace gravelsim {
+
+SourceTerms::SourceTerms(const MnaSystem& system, const TransientForm& form) : system_(system), form_(form) {}
+
+void SourceTerms::mna(double t, const DelayedSignals* history, int order, std::span<double> out) const {
+    SourceContext ctx{t, history};
+    ctx.derivative = order;
+    system_.sources(ctx, out);
+}
+
+std::span<const double> SourceTerms::at_order(double t, const DelayedSignals* history, int order) {
+    const auto index = static_cast<std::size_t>(order);
+    if (by_order_.size() <= index) {
+        by_order_.resize(index + 1);
+        filled_.resize(index + 1, false);
+    }
+    if (t != filled_t_ || history != filled_history_) {
+        std::fill(filled_.begin(), filled_.end(), false);
+        filled_t_ = t;
+        filled_history_ = history;
+    }
+    if (!filled_[index]) {
+        by_order_[index].resize(system_.size());
+        mna(t, history, order, by_order_[index]);
+        filled_[index] = true;
+    }
+    return by_order_[index];
+}
+
+double SourceTerms::combine(const std::vector<RhsTerm>& terms, double t, const DelayedSignals* history, int order) {
+    double sum = 0.0;
+    for (const RhsTerm& term : terms)
+        sum += term.coefficient * at_order(t, history, term.order + order)[static_cast<std::size_t>(term.row)];
+    return sum;
+}
+
+void SourceTerms::evaluate(double t, const DelayedSignals* history, int order, std::span<double> out) {
+    const std::size_t n0 = system_.size();
+    if (!form_.reduced()) {
+        mna(t, history, order, out);
+        return;
+    }
+    // The history may change between calls at the same t (a sample replaced
+    // after a restart), so cached vectors live for one evaluation only.
+    std::fill(filled_.begin(), filled_.end(), false);
+    filled_history_ = history;
+    filled_t_ = t;
+    auto own = at_order(t, history, order);
+    std::copy(own.begin(), own.end(), out.begin());
+    const auto& derived = form_.derived_rows();
+    for (std::size_t q = 0; q < derived.size(); ++q) out[n0 + q] = combine(derived[q], t, history, order);
+}
+
+}  // namespace gravelsim

@@ -1,0 +1,34 @@
+#pragma once
+// Internal to the transient analysis.
+#include <span>
+#include <vector>
+
+#include "gravelsim/mna/mna_system.hpp"
+#include "transient_form.hpp"
+
+namespace gravelsim {
+
+// The right-hand side f(t) of a TransientForm and its time derivatives:
+// B(t) on the MNA rows, and on each differentiated constraint the
+// combination of source derivatives it carries. Holds its own workspace,
+// so each run (thread) needs its own.
+class SourceTerms {
+public:
+    SourceTerms(const MnaSystem& system, const TransientForm& form);
+    // d^order f / dt^order at t into out (form.size() entries).
+    void evaluate(double t, const DelayedSignals* history, int order, std::span<double> out);
+    // d^order B / dt^order of the MNA rows only.
+    void mna(double t, const DelayedSignals* history, int order, std::span<double> out) const;
+    [[nodiscard]] double combine(const std::vector<RhsTerm>& terms, double t, const DelayedSignals* history, int order);
+
+private:
+    std::span<const double> at_order(double t, const DelayedSignals* history, int order);
+    const MnaSystem& system_;
+    const TransientForm& form_;
+    std::vector<std::vector<double>> by_order_;
+    std::vector<bool> filled_;
+    double filled_t_ = 0;
+    const DelayedSignals* filled_history_ = nullptr;
+};
+
+}  // namespace gravelsim

@@ -1,0 +1,277 @@
+#include "transient_form.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "gravelsim/analysis/simulation_error.hpp"
+
+namespace gravelsim {
+namespace {
+
+constexpr int max_reduction_rounds = 3;
+
+// A sum of products that cancels to within rounding of its terms is zero:
+// keeping its remainder would invent a coupling (a tiny entry that
+// equilibration would then scale up to a full one).
+class CancellingSum {
+public:
+    void add(double term) {
+        sum_ += term;
+        magnitude_ += std::abs(term);
+    }
+    [[nodiscard]] double value() const { return std::abs(sum_) <= 1e-12 * magnitude_ ? 0.0 : sum_; }
+
+private:
+    double sum_ = 0.0;
+    double magnitude_ = 0.0;
+};
+
+Eigen::SparseMatrix<double> constraint_matrix(const LinearDae& dae, const std::vector<SparseVec>& w,
+                                              const std::vector<SparseVec>& v) {
+    std::vector<std::vector<std::pair<int, double>>> in_v(dae.size());
+    for (std::size_t q = 0; q < v.size(); ++q)
+        for (const auto& [j, coefficient] : v[q]) in_v[static_cast<std::size_t>(j)].emplace_back(static_cast<int>(q), coefficient);
+    const auto& starts = dae.row_starts();
+    const auto& columns = dae.row_columns();
+    const auto& g = dae.row_g();
+    std::vector<Eigen::Triplet<double>> triplets;
+    for (std::size_t l = 0; l < w.size(); ++l) {
+        std::map<int, CancellingSum> row;
+        for (const auto& [i, wi] : w[l]) {
+            for (int k = starts[static_cast<std::size_t>(i)]; k < starts[static_cast<std::size_t>(i) + 1]; ++k) {
+                const double gk = g[static_cast<std::size_t>(k)];
+                if (gk == 0.0) continue;
+                for (const auto& [q, vq] : in_v[static_cast<std::size_t>(columns[static_cast<std::size_t>(k)])])
+                    row[q].add(wi * gk * vq);
+            }
+        }
+        for (const auto& [q, sum] : row)
+            if (double value = sum.value(); value != 0.0) triplets.emplace_back(static_cast<int>(l), q, value);
+    }
+    const auto k = static_cast<Eigen::Index>(w.size());
+    Eigen::SparseMatrix<double> m(k, static_cast<Eigen::Index>(v.size()));
+    m.setFromTriplets(triplets.begin(), triplets.end());
+    return m;
+}
+
+std::string equation_name(const Circuit& circuit, int row) {
+    if (static_cast<std::size_t>(row) >= circuit.unknown_count()) return "a differentiated constraint";
+    const std::string& label = circuit.unknown_name(row);
+    std::string name = label.substr(2, label.size() - 3);
+    if (circuit.is_node(row)) return fmt::format("node '{}'", name);
+    for (const auto& e : circuit.elements())
+        if (e->branch() == row) return fmt::format("{} '{}'", e->kind(), e->name());
+    return fmt::format("'{}'", name);
+}
+
+std::string unknown_label(const Circuit& circuit, int u) {
+    if (static_cast<std::size_t>(u) >= circuit.unknown_count()) return "a dummy derivative";
+    return circuit.unknown_name(u);
+}
+
+std::string joined(const std::vector<std::string>& items) {
+    std::string out;
+    for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
+    return out;
+}
+
+std::vector<std::string> equation_names(const Circuit& circuit, const std::vector<int>& rows) {
+    std::vector<std::string> names;
+    for (int r : rows) names.push_back(equation_name(circuit, r));
+    std::sort(names.begin(), names.end());
+    names.erase(std::unique(names.begin(), names.end()), names.end());
+    return names;
+}
+
+// The unknowns a right null vector of M moves (through V), largest first.
+std::vector<std::string> free_unknowns(const Circuit& circuit, const DaeStructure& s) {
+    std::map<int, double> weight;
+    for (const auto& y : s.m_rank.right_null)
+        for (const auto& [q, yq] : y)
+            for (const auto& [j, vj] : s.v()[static_cast<std::size_t>(q)]) weight[j] += std::abs(yq * vj);
+    std::vector<std::pair<double, int>> order;
+    for (const auto& [j, w] : weight)
+        if (w > 1e-9) order.emplace_back(-w, j);
+    std::sort(order.begin(), order.end());
+    std::vector<std::string> names;
+    for (std::size_t k = 0; k < order.size() && k < 6; ++k) names.push_back(unknown_label(circuit, order[k].second));
+    return names;
+}
+
+std::vector<MatrixEntry> entries_of(const LinearDae& dae, const std::vector<double>& values) {
+    std::vector<MatrixEntry> out;
+    const auto& starts = dae.column_starts();
+    const auto& rows = dae.row_indices();
+    for (std::size_t j = 0; j < dae.size(); ++j)
+        for (int s = starts[j]; s < starts[j + 1]; ++s)
+            if (values[static_cast<std::size_t>(s)] != 0.0)
+                out.push_back({rows[static_cast<std::size_t>(s)], static_cast<Unknown>(j), values[static_cast<std::size_t>(s)]});
+    return out;
+}
+
+// The columns of the constraints to turn into dummy derivatives: one per
+// constraint, among the unknowns with a derivative, with a nonsingular pivot
+// block (full pivoting of the equilibrated constraint rows).
+std::vector<int> dummy_columns(const std::vector<HiddenConstraint>& constraints, const std::vector<double>& differential) {
+    std::vector<int> candidates;
+    for (const auto& h : constraints)
+        for (const auto& [j, value] : h.row)
+            if (differential[static_cast<std::size_t>(j)] != 0.0) candidates.push_back(j);
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    const auto s = static_cast<Eigen::Index>(constraints.size());
+    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(s, static_cast<Eigen::Index>(candidates.size()));
+    for (Eigen::Index q = 0; q < s; ++q) {
+        for (const auto& [j, value] : constraints[static_cast<std::size_t>(q)].row) {
+            auto at = std::lower_bound(candidates.begin(), candidates.end(), j);
+            if (at != candidates.end() && *at == j) h(q, at - candidates.begin()) = value;
+        }
+        double largest = h.row(q).cwiseAbs().maxCoeff();
+        if (largest > 0) h.row(q) /= largest;
+    }
+    for (Eigen::Index j = 0; j < h.cols(); ++j) {
+        double largest = h.col(j).cwiseAbs().maxCoeff();
+        if (largest > 0) h.col(j) /= largest;
+    }
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(h);
+    lu.setThreshold(1e-12);
+    if (lu.rank() < s) return {};
+    std::vector<int> chosen;
+    for (Eigen::Index k = 0; k < s; ++k) chosen.push_back(candidates[static_cast<std::size_t>(lu.permutationQ().indices()[k])]);
+    return chosen;
+}
+
+}  // namespace
+
+DaeStructure analyse_dae(const LinearDae& dae) {
+    DaeStructure s;
+    s.c = analyse_rank(dae.c_matrix());
+    s.m = constraint_matrix(dae, s.w(), s.v());
+    s.m_rank = analyse_rank(s.m);
+    return s;
+}
+
+bool TransientForm::stateless() const {
+    const auto& d = dae().differential();
+    return std::none_of(d.begin(), d.end(), [](double x) { return x != 0.0; });
+}
+
+TransientForm::TransientForm(const MnaSystem& system) : system_(system) {
+    const Circuit& circuit = system.circuit();
+    const std::size_t n0 = system.size();
+    try {
+        original_ = analyse_dae(system.dae());
+    } catch (const RankError& e) {
+        throw SimulationError(fmt::format("the transient analysis cannot analyse the network's structure: {}", e.what()));
+    }
+    dummy_of_.assign(n0, -1);
+    const DaeStructure* current = &original_;
+    const LinearDae* current_dae = &system.dae();
+    auto rhs_of = [&](int row) -> std::vector<RhsTerm> {
+        if (static_cast<std::size_t>(row) < n0) return {{row, 0, 1.0}};
+        return derived_rows_[static_cast<std::size_t>(row) - n0];
+    };
+    for (int round = 1; !current->m_rank.left_null.empty(); ++round) {
+        if (round > max_reduction_rounds) {
+            throw SimulationError(fmt::format("the network's equations have index {} or more (constraints on the "
+                                              "states that need differentiating more than {} times); gravelsim "
+                                              "reduces index 2 and 3",
+                                              round + 1, max_reduction_rounds));
+        }
+        // Each left null vector z of M combines the algebraic equations W^T G z = W^T f
+        // into one that V does not see: a constraint on the states alone.
+        std::vector<HiddenConstraint> constraints;
+        for (const auto& z : current->m_rank.left_null) {
+            std::map<int, double> weights;  // equation -> weight in the combination
+            for (const auto& [l, zl] : z)
+                for (const auto& [i, wi] : current->w()[static_cast<std::size_t>(l)]) weights[i] += zl * wi;
+            HiddenConstraint h;
+            std::map<int, CancellingSum> row;
+            std::map<std::pair<int, int>, double> rhs;
+            const auto& starts = current_dae->row_starts();
+            for (const auto& [i, weight] : weights) {
+                if (weight == 0.0) continue;
+                h.equations.push_back(i);
+                for (int k = starts[static_cast<std::size_t>(i)]; k < starts[static_cast<std::size_t>(i) + 1]; ++k) {
+                    const double gk = current_dae->row_g()[static_cast<std::size_t>(k)];
+                    if (gk != 0.0) row[current_dae->row_columns()[static_cast<std::size_t>(k)]].add(weight * gk);
+                }
+                for (const RhsTerm& t : rhs_of(i)) rhs[{t.row, t.order}] += weight * t.coefficient;
+            }
+            for (const auto& [j, sum] : row)
+                if (double value = sum.value(); value != 0.0) h.row.emplace_back(j, value);
+            for (const auto& [key, coefficient] : rhs)
+                if (coefficient != 0.0) h.rhs.push_back({key.first, key.second, coefficient});
+            if (h.row.empty()) {
+                std::vector<std::string> free = free_unknowns(circuit, *current);
+                throw SimulationError(fmt::format(
+                    "the network does not determine {}: the equations at {} leave {} free (a node reached only by "
+                    "current sources, or sources that contradict each other)",
+                    free.empty() ? std::string("every unknown") : joined(free),
+                    joined(equation_names(circuit, h.equations)), free.size() == 1 ? "it" : "them"));
+            }
+            constraints.push_back(std::move(h));
+        }
+        std::vector<int> chosen = dummy_columns(constraints, current_dae->differential());
+        if (chosen.empty()) {
+            std::vector<int> rows;
+            for (const auto& h : constraints) rows.insert(rows.end(), h.equations.begin(), h.equations.end());
+            throw SimulationError(fmt::format("the constraints of {} on the network's states are dependent: the "
+                                              "network has no unique solution",
+                                              joined(equation_names(circuit, rows))));
+        }
+        // Dummy derivatives: z_j' becomes the unknown w_j (C's column j moves
+        // to G's column w_j), and the differentiated constraint H z' = h' joins.
+        const std::size_t n = current_dae->size();
+        const auto s = constraints.size();
+        std::vector<MatrixEntry> g = entries_of(*current_dae, current_dae->g_values());
+        std::vector<MatrixEntry> c_old = entries_of(*current_dae, current_dae->c_values());
+        std::vector<int> dummy_index(n, -1);
+        for (std::size_t k = 0; k < s; ++k) dummy_index[static_cast<std::size_t>(chosen[k])] = static_cast<int>(n + k);
+        std::vector<MatrixEntry> c;
+        for (const auto& e : c_old) {
+            int w = dummy_index[static_cast<std::size_t>(e.col)];
+            if (w >= 0) g.push_back({e.row, w, e.value});
+            else c.push_back(e);
+        }
+        for (std::size_t q = 0; q < s; ++q) {
+            const auto row = static_cast<Unknown>(n + q);
+            for (const auto& [j, value] : constraints[q].row) {
+                int w = dummy_index[static_cast<std::size_t>(j)];
+                if (w >= 0) g.push_back({row, w, value});
+                else c.push_back({row, j, value});
+            }
+            std::vector<RhsTerm> rhs = constraints[q].rhs;
+            for (RhsTerm& t : rhs) {
+                ++t.order;
+                highest_order_ = std::max(highest_order_, t.order);
+            }
+            derived_rows_.push_back(std::move(rhs));
+        }
+        dummy_of_.resize(n + s, -1);
+        for (std::size_t k = 0; k < s; ++k) dummy_of_[static_cast<std::size_t>(chosen[k])] = static_cast<int>(n + k);
+        std::vector<std::string> fixed;
+        for (int j : chosen) fixed.push_back(unknown_label(circuit, j));
+        std::vector<int> rows;
+        for (const auto& h : constraints) rows.insert(rows.end(), h.equations.begin(), h.equations.end());
+        notes_.push_back(fmt::format("index reduction, round {}: the equations at {} fix {} through the sources; {} "
+                                     "differentiated",
+                                     round, joined(equation_names(circuit, rows)), joined(fixed),
+                                     s == 1 ? "that constraint is" : "those constraints are"));
+        if (round == 1) hidden_ = std::move(constraints);
+        reduced_ = std::make_unique<LinearDae>(n + s, g, c);
+        current_dae = reduced_.get();
+        try {
+            final_ = analyse_dae(*reduced_);
+        } catch (const RankError& e) {
+            throw SimulationError(fmt::format("the transient analysis cannot analyse the reduced network: {}", e.what()));
+        }
+        current = &final_;
+    }
+}
+
+}  // namespace gravelsim

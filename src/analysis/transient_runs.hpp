@@ -1,0 +1,18 @@
+#pragma once
+// Internal to the transient analysis: the two ways a TransientForm is run.
+#include "gravelsim/analysis/transient.hpp"
+#include "transient_form.hpp"
+
+namespace gravelsim {
+
+// A network with states: SUNDIALS IDAS integrates the form.
+// `start` holds the MNA unknowns at t = 0 before they are made consistent.
+TransientStats integrate_with_ida(const MnaSystem& system, const TransientForm& form, const AnalysisSpec& spec,
+                                  const std::vector<double>& start, TransientSink& sink, const StopRequest* stop);
+
+// A network without states (resistive, or reduced to algebraic equations):
+// nothing to integrate; every output row is solved for directly.
+TransientStats evaluate_without_states(const MnaSystem& system, const TransientForm& form, const AnalysisSpec& spec,
+                                       const std::vector<double>& start, TransientSink& sink, const StopRequest* stop);
+
+}  // namespace gravelsim

@@ -1,0 +1,60 @@
+#include "transient_support.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "gravelsim/analysis/operating_point.hpp"
+
+namespace gravelsim {
+
+std::vector<double> initial_state(const MnaSystem& system, const AnalysisSpec& spec) {
+    if (!spec.tran->uic) return solve_operating_point(system, spec.initial_conditions, 0.0);
+    std::vector<double> x0(system.size(), 0.0);
+    for (const auto& e : system.circuit().elements()) e->apply_initial_condition(x0);
+    for (const auto& ic : spec.initial_conditions) x0[static_cast<std::size_t>(ic.node)] = ic.value;
+    return x0;
+}
+
+long step_budget(const MnaSystem& system, const AnalysisSpec& spec, std::size_t rows, std::size_t breakpoints) {
+    if (spec.options.max_steps_given) return spec.options.max_steps;
+    double frequency = 0.0;
+    for (const auto& e : system.circuit().elements()) frequency = std::max(frequency, e->highest_frequency());
+    // IDA takes tens of steps per period of a forcing at tight tolerances;
+    // a thousand per period, per row and per corner is far beyond that.
+    const double cycles = frequency * spec.tran->tstop;
+    const double budget = 1000.0 * (cycles + static_cast<double>(rows) + static_cast<double>(breakpoints));
+    return static_cast<long>(std::clamp(budget, static_cast<double>(spec.options.max_steps), 1e15));
+}
+
+OriginalRates::OriginalRates(const TransientForm& form) : n0_(form.original_size()) {
+    const auto& dummy = form.dummy_of();
+    for (std::size_t j = 0; j < n0_ && j < dummy.size(); ++j)
+        if (dummy[j] >= 0) dummies_.emplace_back(j, static_cast<std::size_t>(dummy[j]));
+    if (!dummies_.empty()) rates_.resize(n0_);
+}
+
+std::span<const double> OriginalRates::of(std::span<const double> z, std::span<const double> zdot) {
+    if (dummies_.empty() || zdot.empty()) return zdot.empty() ? zdot : zdot.first(n0_);
+    std::copy(zdot.begin(), zdot.begin() + static_cast<std::ptrdiff_t>(n0_), rates_.begin());
+    for (const auto& [j, w] : dummies_) rates_[j] = z[w];
+    return rates_;
+}
+
+std::string jump_warning(const Circuit& circuit, double t, const std::vector<int>& rows) {
+    std::string names;
+    for (std::size_t k = 0; k < rows.size() && k < 6; ++k) {
+        const std::string& label = circuit.unknown_name(rows[k]);
+        std::string name = label.substr(2, label.size() - 3);
+        names += (k ? ", " : "") + (circuit.is_node(rows[k]) ? fmt::format("the charge at node '{}'", name)
+                                                                 : fmt::format("the flux of '{}'", name));
+    }
+    if (rows.size() > 6) names += fmt::format(" and {} more", rows.size() - 6);
+    return fmt::format("at t = {:.9g} s the sources force a jump of {} (a capacitor held by voltage sources, or an "
+                       "inductor forced by current sources, starting from values that contradict them): the run "
+                       "continues from the state just after it; the impulse itself is not in the table",
+                       t, names);
+}
+
+}  // namespace gravelsim
