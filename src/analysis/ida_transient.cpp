@@ -36,6 +36,12 @@ using sundials::check;
 // (8e-5 against 2e-4 of the peak), for only ~2x the steps of rtol = reltol.
 constexpr double ida_rtol_per_reltol = 1e-4;
 
+// An unknown's absolute tolerance is at most this times rtol times its peak.
+// At default options (rtol 1e-7) that binds below 0.1 V, 10 uA: a signal
+// of 0.27 mV at 1.2 GHz behind 1 Gohm, 4 % off its own peak with vntol
+// alone, comes within 2e-5 of a tight ngspice run.
+constexpr double peak_tolerance = 1000.0;
+
 // Dense LU beats KLU's bookkeeping on tiny systems; above this, sparsity wins.
 constexpr std::size_t dense_size_limit = 60;
 
@@ -51,6 +57,12 @@ struct CallbackState {
     std::string ida_message;  // the last message IDA's error handler produced
     std::vector<sunindextype> sparse_starts;
     std::vector<sunindextype> sparse_rows;
+    // The error weights' tolerances: they change during the run (each
+    // unknown's absolute tolerance follows its peak), which IDASVtolerances
+    // cannot do once stepping has begun in SUNDIALS 6.4, so the weights
+    // come from weights_callback.
+    double rtol = 0;
+    std::vector<double> atol;
 };
 
 // Callbacks are no-throw trampolines: an exception is kept and reported as an
@@ -88,6 +100,19 @@ int quadrature_callback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector q, void
         state->failure = "unknown exception in a quadrature";
     }
     return -1;
+}
+
+// w_i = 1 / (rtol |y_i| + atol_i), as IDA's own vector tolerances.
+int weights_callback(N_Vector y, N_Vector ewt, void* user) noexcept {
+    const auto* state = static_cast<const CallbackState*>(user);
+    const double* values = N_VGetArrayPointer(y);
+    double* weights = N_VGetArrayPointer(ewt);
+    for (std::size_t i = 0; i < state->atol.size(); ++i) {
+        const double tolerance = state->rtol * std::abs(values[i]) + state->atol[i];
+        if (!(tolerance > 0.0)) return -1;
+        weights[i] = 1.0 / tolerance;
+    }
+    return 0;
 }
 
 int dense_jacobian_callback(sunrealtype, sunrealtype cj, N_Vector, N_Vector, N_Vector, SUNMatrix jac, void* user,
@@ -161,10 +186,10 @@ public:
     Run(const MnaSystem& sys, const TransientForm& form, const AnalysisSpec& spec)
         : sys_(sys), form_(form), dae_(form.dae()), spec_(spec), tran_(*spec.tran), n_(form.size()),
           n0_(form.original_size()), quadratures_(sys.circuit().integrands.size()), y_(n_, ctx_), yp_(n_, ctx_),
-          out_(n_, ctx_), out_rate_(n_, ctx_), id_(n_, ctx_), atol_(n_, ctx_),
+          out_(n_, ctx_), out_rate_(n_, ctx_), id_(n_, ctx_),
           q_(std::max<std::size_t>(quadratures_, 1), ctx_), q_out_(std::max<std::size_t>(quadratures_, 1), ctx_),
           ida_(ctx_), sources_(sys, form), rates_(form), state_{dae_, sources_, &history_, sys.circuit(), rates_, n0_,
-                                                              {}, {}, {}, {}},
+                                                              {}, {}, {}, {}, 0.0, {}},
           consistent_(sys, form) {
         for (const auto& e : sys.circuit().elements()) {
             if (auto d = e->delay_spec()) history_.add_channel(*e, *d->sense, d->delay);
@@ -174,6 +199,7 @@ public:
     TransientStats execute(const std::vector<double>& x0, TransientSink& sink, const StopRequest* stop) {
         grid_ = output_grid(tran_);
         breakpoints_ = sys_.breakpoints(0.0, tran_.tstop);
+        held_row_ = held_start_row(spec_, x0);
         std::copy(x0.begin(), x0.end(), y_.data().begin());
         // Delayed sources read the initial state while it is made consistent.
         record_history(0.0, y_.data(), yp_.data());
@@ -184,7 +210,9 @@ public:
         check(IDASetErrHandlerFn(mem, error_handler, &state_), "IDASetErrHandlerFn");
         check(IDAInit(mem, residual_callback, 0.0, y_.get(), yp_.get()), "IDAInit");
         check(IDASetUserData(mem, &state_), "IDASetUserData");
+        rtol_ = spec_.options.reltol * ida_rtol_per_reltol;
         set_tolerances();
+        check(IDAWFtolerances(mem, weights_callback), "IDAWFtolerances");
         auto linear = make_linear_solver(dae_, spec_.options.solver, y_, ctx_, state_);
         stats_.linear_solver = linear.name;
         check(IDASetLinearSolver(mem, linear.solver->get(), linear.matrix->get()), "IDASetLinearSolver");
@@ -228,6 +256,7 @@ public:
             int flag = IDASolve(mem, tran_.tstop, &reached, y_.get(), yp_.get(), IDA_ONE_STEP);
             if (flag < 0) fail(flag, "IDASolve");
             record_history(reached, y_.data(), yp_.data());
+            follow_peaks();
             while (next_row_ < grid_.size() && grid_[next_row_] <= reached) emit_interpolated(sink, grid_[next_row_]);
             // Both stops come once the step's rows are out, so a kept partial
             // table has every row up to the time reached.
@@ -265,23 +294,61 @@ public:
     }
 
 private:
+    // Each unknown's absolute tolerance is vntol (voltages) or abstol
+    // (currents), but never more than peak_tolerance * rtol of the largest
+    // magnitude the unknown has had (floored at 10 vntol and 1000 abstol):
+    // a 0.1 mV node is then resolved to its own scale, instead of drowning
+    // in a tolerance of 1 % of its size. The tolerances follow the peaks as
+    // they grow.
     void set_tolerances() {
-        auto atol = atol_.data();
+        const double rtol = spec_.options.reltol * ida_rtol_per_reltol;
+        base_atol_.resize(n_);
+        floor_.resize(n_);
         for (std::size_t i = 0; i < n_; ++i) {
-            // A dummy derivative takes the tolerance of the unknown it differentiates.
-            std::size_t of = i;
-            if (i >= n0_) {
-                const auto& dummy = form_.dummy_of();
-                auto it = std::find(dummy.begin(), dummy.end(), static_cast<int>(i));
-                of = static_cast<std::size_t>(it - dummy.begin());
-                while (of >= n0_) {
-                    it = std::find(dummy.begin(), dummy.end(), static_cast<int>(of));
-                    of = static_cast<std::size_t>(it - dummy.begin());
-                }
-            }
-            atol[i] = sys_.circuit().is_node(static_cast<Unknown>(of)) ? spec_.options.vntol : spec_.options.abstol;
+            const bool node = sys_.circuit().is_node(static_cast<Unknown>(tolerance_source(i)));
+            base_atol_[i] = node ? spec_.options.vntol : spec_.options.abstol;
+            floor_[i] = node ? 10.0 * spec_.options.vntol : 1000.0 * spec_.options.abstol;
         }
-        check(IDASVtolerances(ida_.get(), spec_.options.reltol * ida_rtol_per_reltol, atol_.get()), "IDASVtolerances");
+        peaks_.assign(n_, 0.0);
+        tuned_peaks_.assign(n_, 0.0);
+        auto y = y_.data();
+        for (std::size_t i = 0; i < n_; ++i) peaks_[i] = std::abs(y[i]);
+        apply_tolerances(rtol);
+    }
+
+    void apply_tolerances(double rtol) {
+        state_.rtol = rtol;
+        state_.atol.resize(n_);
+        for (std::size_t i = 0; i < n_; ++i) {
+            state_.atol[i] = std::min(base_atol_[i], peak_tolerance * rtol * std::max(peaks_[i], floor_[i]));
+            tuned_peaks_[i] = peaks_[i];
+        }
+    }
+
+    // After an accepted step: retune once some peak has doubled while its
+    // tolerance is still below the base one.
+    void follow_peaks() {
+        auto y = y_.data();
+        bool retune = false;
+        for (std::size_t i = 0; i < n_; ++i) {
+            const double v = std::abs(y[i]);
+            if (v <= peaks_[i]) continue;
+            peaks_[i] = v;
+            if (v > 2.0 * std::max(tuned_peaks_[i], floor_[i]) && peak_tolerance * rtol_ * std::max(tuned_peaks_[i], floor_[i]) < base_atol_[i])
+                retune = true;
+        }
+        if (retune) apply_tolerances(rtol_);
+    }
+
+    // The unknown whose kind (voltage or current) sets unknown i's
+    // tolerance: i itself, or for a dummy derivative the unknown it differentiates.
+    std::size_t tolerance_source(std::size_t i) const {
+        const auto& dummy = form_.dummy_of();
+        while (i >= n0_) {
+            auto it = std::find(dummy.begin(), dummy.end(), static_cast<int>(i));
+            i = static_cast<std::size_t>(it - dummy.begin());
+        }
+        return i;
     }
 
     // Which unknowns the error test covers. Algebraic unknowns follow the
@@ -328,6 +395,14 @@ private:
     }
 
     void emit_current(TransientSink& sink, double t) {
+        if (!held_row_.empty()) {
+            std::vector<double> at_rest(n0_, 0.0);
+            SolutionView view{t, held_row_, at_rest, std::span<const double>(q_.data().data(), quadratures_)};
+            sink.row(view, SourceContext{t, &history_});
+            ++next_row_;
+            ++stats_.rows;
+            return;
+        }
         std::span<const double> z = y_.data();
         // Every integral starts at zero: displacements are measured from the initial position.
         SolutionView view{t, z.first(n0_), sink.needs_rates() ? rates_.of(z, yp_.data()) : std::span<const double>{},
@@ -410,7 +485,7 @@ private:
     std::size_t n0_;
     std::size_t quadratures_;
     sundials::Context ctx_;
-    sundials::Vector y_, yp_, out_, out_rate_, id_, atol_, q_, q_out_;
+    sundials::Vector y_, yp_, out_, out_rate_, id_, q_, q_out_;
     sundials::IdaMemory ida_;
     SignalHistory history_;
     SourceTerms sources_;
@@ -420,8 +495,11 @@ private:
     std::vector<double> grid_;
     std::vector<double> breakpoints_;
     std::size_t next_row_ = 0;
+    std::vector<double> held_row_;
     long max_steps_ = 0;
     int jump_count_ = 0;
+    double rtol_ = 0;
+    std::vector<double> base_atol_, floor_, peaks_, tuned_peaks_;
     TransientStats stats_;
 };
 

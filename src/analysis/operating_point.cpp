@@ -44,6 +44,60 @@ std::string singular_culprits(const Eigen::SparseMatrix<double>& a, const Circui
     return names.empty() ? "(could not isolate the unknowns)" : names;
 }
 
+// The edges that fix a voltage difference at DC (V, E, H, delay lines, and
+// inductors, which are shorts there), to say what a .ic holds against.
+class FixedVoltages final : public TopologyGraph {
+public:
+    void dc_path(Unknown, Unknown, const Element&) override {}
+    void voltage_constraint(Unknown a, Unknown b, const Element& by) override { edges.push_back({a, b, &by}); }
+    void inductive(Unknown a, Unknown b, const Element& by) override { edges.push_back({a, b, &by}); }
+    void capacitive(Unknown, Unknown, const Element&) override {}
+    void touches(Unknown, const Element&) override {}
+    struct Edge {
+        Unknown a, b;
+        const Element* by;
+    };
+    std::vector<Edge> edges;
+};
+
+// The elements through which `node` is tied by fixed voltages to ground or
+// to another held node; empty if it is not.
+std::vector<std::string> fixers_of(const FixedVoltages& graph, Unknown node, const std::vector<NodeInitialCondition>& held) {
+    std::vector<std::pair<Unknown, const Element*>> came_from;  // visited node, edge used to reach it
+    std::vector<Unknown> queue{node};
+    came_from.emplace_back(node, nullptr);
+    auto visited = [&](Unknown u) {
+        return std::any_of(came_from.begin(), came_from.end(), [&](const auto& c) { return c.first == u; });
+    };
+    auto is_anchor = [&](Unknown u) {
+        if (u == ground) return true;
+        return u != node && std::any_of(held.begin(), held.end(), [&](const auto& h) { return h.node == u; });
+    };
+    std::vector<std::string> path;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+        Unknown u = queue[head];
+        for (const auto& e : graph.edges) {
+            Unknown other = e.a == u ? e.b : (e.b == u ? e.a : u);
+            if (other == u || visited(other)) continue;
+            came_from.emplace_back(other, e.by);
+            if (is_anchor(other)) {
+                // Walk back to the held node.
+                for (Unknown at = other; at != node;) {
+                    auto it = std::find_if(came_from.begin(), came_from.end(), [&](const auto& c) { return c.first == at; });
+                    path.push_back(fmt::format("{} '{}'", it->second->kind(), it->second->name()));
+                    Unknown a = 0, b = 0;
+                    for (const auto& f : graph.edges)
+                        if (f.by == it->second) { a = f.a; b = f.b; }
+                    at = a == at ? b : a;
+                }
+                return path;
+            }
+            queue.push_back(other);
+        }
+    }
+    return path;
+}
+
 }  // namespace
 
 std::vector<double> solve_operating_point(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
@@ -86,6 +140,22 @@ std::vector<double> solve_operating_point(const MnaSystem& system, const std::ve
     if (ok) {
         x = lu.solve(b);
         ok = lu.info() == Eigen::Success && x.allFinite();
+    }
+    if (!ok && m > 0) {
+        // A hold on a node the network already fixes is the usual cause: say which.
+        FixedVoltages graph;
+        for (const auto& e : system.circuit().elements()) e->describe_topology(graph);
+        for (const auto& ic : held) {
+            std::vector<std::string> fixers = fixers_of(graph, ic.node, held);
+            if (fixers.empty()) continue;
+            std::string list;
+            for (std::size_t k = 0; k < fixers.size(); ++k) list += (k ? ", " : "") + fixers[k];
+            const std::string& label = system.circuit().unknown_name(ic.node);
+            throw SimulationError(fmt::format(
+                "the DC operating point is singular: .ic {}={:g} holds a node whose voltage the network already fixes "
+                "at DC (through {}); remove that .ic value, or use '.tran ... uic' to start from it instead",
+                label, ic.value, list));
+        }
     }
     if (!ok) {
         throw SimulationError(fmt::format("the DC operating point is singular; the network does not determine {}",

@@ -114,6 +114,8 @@ public:
         stats_.linear_solver = "none";
         std::vector<double> grid = output_grid(tran);
         std::vector<double> corners = system_.breakpoints(0.0, tran.tstop);
+        const std::vector<double> held_row = held_start_row(spec_, x0);
+        const std::vector<double> at_rest(n0_, 0.0);
         history_.hold(x0);
         std::copy(x0.begin(), x0.end(), z_.begin());
         std::vector<int> jumped = consistent_.restart(0.0, delayed(), z_, zdot_);
@@ -137,6 +139,7 @@ public:
             if (t > 0.0) solve(t, sink.needs_rates());
             SolutionView view{t, std::span<const double>(z_).first(n0_),
                               sink.needs_rates() ? rates_.of(z_, zdot_) : std::span<const double>{}, integrals_};
+            if (t <= 0.0 && !held_row.empty()) view = SolutionView{t, held_row, at_rest, integrals_};
             sink.row(view, SourceContext{t, delayed()});
             ++stats_.rows;
         }

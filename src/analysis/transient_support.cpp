@@ -17,6 +17,11 @@ std::vector<double> initial_state(const MnaSystem& system, const AnalysisSpec& s
     return x0;
 }
 
+std::vector<double> held_start_row(const AnalysisSpec& spec, const std::vector<double>& start) {
+    if (spec.tran->uic || spec.initial_conditions.empty()) return {};
+    return start;
+}
+
 long step_budget(const MnaSystem& system, const AnalysisSpec& spec, std::size_t rows, std::size_t breakpoints) {
     if (spec.options.max_steps_given) return spec.options.max_steps;
     double frequency = 0.0;

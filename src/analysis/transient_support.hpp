@@ -15,6 +15,12 @@ namespace gravelsim {
 // elements' IC= values and the .ic node values.
 std::vector<double> initial_state(const MnaSystem& system, const AnalysisSpec& spec);
 
+// The row at t = 0 of a run started from an operating point with .ic holds
+// is that operating point, held nodes and all, at rest, as in ngspice; the
+// holds are released as the transient starts (the rows after it). Empty
+// when the row at t = 0 is the consistent start itself.
+std::vector<double> held_start_row(const AnalysisSpec& spec, const std::vector<double>& start);
+
 // The most steps a healthy run may take: .options maxsteps where given,
 // else a budget that grows with the run (output rows, source corners and
 // the cycles of the fastest periodic source), so that only a run that is
