@@ -1,0 +1,234 @@
+// Networks whose states the sources constrain (a capacitor across voltage
+// sources, an inductor forced by current sources), networks without states,
+// and starts that contradict the network: each against its exact solution.
+// These are the reproducers of "Core robustness and truth" and the failures
+// tools/difftest found, reduced to closed forms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "support/simulate.hpp"
+
+namespace gravelsim {
+namespace {
+
+using test_support::max_abs_difference;
+using test_support::peak_abs;
+using test_support::simulate;
+using test_support::Table;
+
+constexpr double pi = std::numbers::pi;
+
+double relative_error(const Table& table, const std::string& column, const std::vector<double>& exact) {
+    std::vector<double> simulated = table.values(column);
+    EXPECT_EQ(simulated.size(), exact.size()) << column;
+    return max_abs_difference(simulated, exact) / std::max(peak_abs(exact), 1e-300);
+}
+
+template <typename F>
+std::vector<double> sampled(const Table& table, F f) {
+    std::vector<double> out;
+    for (double t : table.values("time")) out.push_back(f(t));
+    return out;
+}
+
+TEST(ConstrainedStates, CapacitorAcrossSource_SineElsewhereIsExactAtEveryRow) {
+    // The only state is fixed by V1; v(2) is the sine itself, not a line
+    // between two huge steps.
+    Table table = simulate(R"(capacitor across a source
+V1 1 0 DC 1
+C1 1 0 1u
+V2 2 0 SIN(0 1 1k)
+R2 2 0 1k
+.tran 10u 5m
+.print tran v(1) v(2) i(v1) i(v2) i(c1)
+.end
+)");
+    EXPECT_LT(relative_error(table, "v(2)", sampled(table, [](double t) { return std::sin(2 * pi * 1e3 * t); })), 1e-12);
+    EXPECT_LT(relative_error(table, "i(v2)", sampled(table, [](double t) { return -1e-3 * std::sin(2 * pi * 1e3 * t); })),
+              1e-12);
+    for (double v : table.values("v(1)")) EXPECT_EQ(v, 1.0);
+    for (double i : table.values("i(c1)")) EXPECT_EQ(i, 0.0);
+}
+
+TEST(ConstrainedStates, CapacitorLoopThroughSources_CurrentFollowsTheEdgesDerivative) {
+    // v(1) - v(2) = 1 + PULSE: C1's current is C d/dt of it, -0.5 A on the
+    // rising edge (1 V in tr = tstep = 0.2 ms), +0.5 A on the falling one.
+    Table table = simulate(R"(capacitor between two source-held nodes
+V1 1 0 DC 1
+V2 0 2 PULSE(0 1 1m 0 0 2m 4m)
+C1 1 2 100u
+.tran 0.2m 20m
+.print tran v(1) v(2) i(v1) i(c1)
+.end
+)");
+    // Exactly at a corner the derivative is right-sided, and which side a
+    // row falls on is decided by rounding of the corner times: rows there
+    // are left out.
+    auto on_edge = [](double t, double& current) {
+        const double phase = std::fmod(t - 1e-3, 4e-3);
+        for (double corner : {0.0, 0.2e-3, 2.2e-3, 2.4e-3, 4e-3})
+            if (std::abs(phase - corner) < 1e-9) return false;
+        current = t < 1e-3 ? 0.0 : phase < 0.2e-3 ? 0.5 : phase < 2.2e-3 ? 0.0 : phase < 2.4e-3 ? -0.5 : 0.0;
+        return true;
+    };
+    const auto time = table.values("time");
+    const auto ic = table.values("i(c1)");
+    const auto iv = table.values("i(v1)");
+    std::size_t compared = 0;
+    for (std::size_t k = 0; k < time.size(); ++k) {
+        double expected = 0.0;
+        if (!on_edge(time[k], expected)) continue;
+        EXPECT_NEAR(ic[k], expected, 1e-12) << "t = " << time[k];
+        EXPECT_NEAR(iv[k], -expected, 1e-12) << "t = " << time[k];
+        ++compared;
+    }
+    EXPECT_GT(compared, 80u);
+}
+
+TEST(ConstrainedStates, ResistiveNetworkWithSmallResistor_IsSolvedAtEveryRow) {
+    Table table = simulate(R"(1 ohm across a sine
+V1 1 0 SIN(0 1 10)
+R1 1 0 1
+.tran 0.5m 0.25
+.print tran i(v1)
+.end
+)");
+    EXPECT_EQ(table.rows.size(), 501u);
+    EXPECT_LT(relative_error(table, "i(v1)", sampled(table, [](double t) { return -std::sin(2 * pi * 10 * t); })), 1e-12);
+}
+
+TEST(ConstrainedStates, CurrentStepIntoResistor_HoldsTheValueBeforeAVerticalStep) {
+    // PWL(0 0 1m 0 1m 1): at exactly 1 ms ngspice takes the value before the step.
+    Table table = simulate(R"(vertical PWL step into 1 ohm
+I1 0 1 PWL(0 0 1m 0 1m 1)
+R1 1 0 1
+.tran 0.25m 2m
+.print tran v(1)
+.end
+)");
+    const std::vector<double> expected{0, 0, 0, 0, 0, 1, 1, 1, 1};
+    EXPECT_EQ(table.values("v(1)"), expected);
+}
+
+TEST(ConstrainedStates, FastSineAcrossResistorForOneSecond_NeedsNoSteps) {
+    // 10^5 periods: evaluated at each of the 1286 rows, not integrated. The
+    // phase 2 pi f t of 6e5 rad carries 1e-10 of rounding, so the exact
+    // sine is written as the waveform computes it.
+    Table table = simulate(R"(100 kHz for 1 s
+V1 1 0 SIN(0 1 100k)
+R1 1 0 1k
+.tran 0.7777m 1
+.print tran i(v1)
+.end
+)");
+    EXPECT_LT(relative_error(table, "i(v1)", sampled(table, [](double t) { return -1e-3 * std::sin(1e5 * t * 2.0 * pi); })),
+              1e-9);
+}
+
+TEST(ConstrainedStates, UicWithConsistentStart_KeepsTheCapacitorCharge) {
+    // C1 starts uncharged: v(1) = v(2) = 1 at t = 0, then e^{-t/RC}.
+    Table table = simulate(R"(uic, capacitor between a source and a resistor
+V1 2 0 DC 1
+C1 1 2 100u
+R1 1 0 1k
+.tran 1u 100u uic
+.print tran v(1) i(v1)
+.end
+)");
+    EXPECT_LT(relative_error(table, "v(1)", sampled(table, [](double t) { return std::exp(-t / 0.1); })), 1e-6);
+    EXPECT_NEAR(table.values("v(1)").front(), 1.0, 1e-15);
+}
+
+TEST(ConstrainedStates, UicCapacitorAcrossSource_JumpsToTheSourceVoltage) {
+    // C1's IC of 0 contradicts V1: its voltage jumps to 1 V at t = 0 (an
+    // impulse no row can hold), then only R1's current flows.
+    Table table = simulate(R"(uic, source in parallel with an RC
+V1 1 0 DC 1
+C1 1 0 1u
+R1 1 0 1k
+.tran 10u 1m uic
+.print tran v(1) i(v1)
+.end
+)");
+    for (double v : table.values("v(1)")) EXPECT_DOUBLE_EQ(v, 1.0);
+    for (double i : table.values("i(v1)")) EXPECT_NEAR(i, -1e-3, 1e-15);
+}
+
+TEST(ConstrainedStates, InductorInSeriesWithCurrentSource_VoltageIsLTimesTheSourcesDerivative) {
+    // An inductor/current-source cutset: i(L1) = I(t), v(1) = L dI/dt.
+    const double l = 2e-3, amplitude = 0.5, f = 50.0;
+    Table table = simulate(R"(inductor forced by a current source
+I1 0 1 SIN(0 0.5 50)
+L1 1 0 2m
+.tran 0.1m 40m
+.print tran v(1) i(l1)
+.end
+)");
+    const double w = 2 * pi * f;
+    EXPECT_LT(relative_error(table, "i(l1)", sampled(table, [&](double t) { return amplitude * std::sin(w * t); })), 1e-12);
+    EXPECT_LT(relative_error(table, "v(1)", sampled(table, [&](double t) { return l * amplitude * w * std::cos(w * t); })),
+              1e-12);
+}
+
+TEST(ConstrainedStates, InductorCutsetUnderUic_SharesTheJumpByInverseInductances) {
+    // I1 feeds L1 (to ground) and L2 + R1 in parallel. The ICs (1 mA, 0)
+    // contradict KCL at node 3 (i1 + i2 = I(0) = 0); the impulse of v(3)
+    // moves both by flux: L1 di1 = L2 di2, so i2(0+) = -1 mA L1/(L1+L2).
+    // Then (L1 + L2) i2' + R i2 = L1 I'.
+    const double l1 = 1e-3, l2 = 2e-3, r = 10.0, i0 = 1e-3, w = 2 * pi * 1e3;
+    Table table = simulate(R"(inductor cutset under uic
+I1 0 3 SIN(0 1m 1k)
+L1 3 0 1m IC=1m
+L2 3 4 2m IC=0
+R1 4 0 10
+.options reltol=1e-5
+.tran 10u 2m uic
+.print tran i(l1) i(l2) v(4)
+.end
+)");
+    // Tightened options: the reduction and the jump are exact, so the
+    // error falls with the tolerance (1.3e-6 of peak at default options).
+    // Particular solution for I = i0 sin(wt), plus the decay from i2(0+).
+    const std::complex<double> gain = std::complex<double>(0, w * l1) * i0 / std::complex<double>(r, w * (l1 + l2));
+    auto particular = [&](double t) { return (gain * std::exp(std::complex<double>(0, w * t))).imag(); };
+    const double start = -i0 * l1 / (l1 + l2);
+    const double tau = (l1 + l2) / r;
+    auto i2 = [&](double t) { return particular(t) + (start - particular(0)) * std::exp(-t / tau); };
+    EXPECT_LT(relative_error(table, "i(l2)", sampled(table, i2)), 1e-6);
+    EXPECT_LT(relative_error(table, "i(l1)", sampled(table, [&](double t) { return i0 * std::sin(w * t) - i2(t); })), 1e-6);
+}
+
+TEST(ConstrainedStates, TwoSpringsInSeriesWithoutMassAtTheJoint_OscillateAtTheSeriesStiffness) {
+    // k1 = 3000 and k2 = 6000 N/m in series: 2000 N/m on a 5 kg mass,
+    // released from 1 cm: x = 0.01 cos(wt), w = sqrt(2000/5) = 20 rad/s.
+    Table table = simulate(R"(massless joint between two springs
+mass m1 top m=5
+spring k1 top joint k=3000
+spring k2 joint 0 k=6000 x0=-0.01
+.options reltol=1e-6 abstol=1e-12 vntol=1e-12
+.tran 1m 2 uic
+.print tran v(top) i(k1) i(k2)
+.end
+)");
+    // x0 = -0.01 on k2 alone: the springs' forces disagree at t = 0, the
+    // joint moves at once until they agree (flux: k1 and k2 share the jump in
+    // the ratio of their compliances), leaving the force F0 = -k2 0.01
+    // (1/k2)/(1/k1 + 1/k2) = -20 N on the mass: 1 cm of series stretch.
+    // Tight options, so that the six periods' phase error (3e-5 of peak at
+    // default options) stays below the comparison.
+    const double w = 20.0;
+    const double f0 = -6000 * 0.01 * (1.0 / 6000) / (1.0 / 3000 + 1.0 / 6000);
+    EXPECT_LT(relative_error(table, "i(k2)", sampled(table, [&](double t) { return f0 * std::cos(w * t); })), 1e-6);
+    EXPECT_LT(relative_error(table, "i(k1)", sampled(table, [&](double t) { return f0 * std::cos(w * t); })), 1e-6);
+    // Velocity of the mass: F = -m dv/dt with F the force the springs pull down with.
+    EXPECT_LT(relative_error(table, "v(top)", sampled(table, [&](double t) { return -f0 / (5 * w) * std::sin(w * t); })),
+              1e-6);
+}
+
+}  // namespace
+}  // namespace gravelsim
