@@ -199,7 +199,7 @@ public:
     TransientStats execute(const std::vector<double>& x0, TransientSink& sink, const StopRequest* stop) {
         grid_ = output_grid(tran_);
         breakpoints_ = sys_.breakpoints(0.0, tran_.tstop);
-        held_row_ = held_start_row(spec_, x0);
+        held_row_ = operating_point_row(spec_, x0);
         std::copy(x0.begin(), x0.end(), y_.data().begin());
         // Delayed sources read the initial state while it is made consistent.
         record_history(0.0, y_.data(), yp_.data());
@@ -257,7 +257,12 @@ public:
             if (flag < 0) fail(flag, "IDASolve");
             record_history(reached, y_.data(), yp_.data());
             follow_peaks();
-            while (next_row_ < grid_.size() && grid_[next_row_] <= reached) emit_interpolated(sink, grid_[next_row_]);
+            // At a corner (IDA stopped there) the rows there are the left limit.
+            const bool corner = flag == IDA_TSTOP_RETURN;
+            const double last_row = corner ? reached + corner_tolerance(tran_.tstop) : reached;
+            while (next_row_ < grid_.size() && grid_[next_row_] <= last_row)
+                emit_interpolated(sink, grid_[next_row_], corner && grid_[next_row_] >= reached - corner_tolerance(tran_.tstop),
+                                  reached);
             // Both stops come once the step's rows are out, so a kept partial
             // table has every row up to the time reached.
             // IDASetMaxNumSteps limits the steps of one IDASolve call, and in
@@ -412,13 +417,16 @@ private:
         ++stats_.rows;
     }
 
-    void emit_interpolated(TransientSink& sink, double t) {
-        check(IDAGetDky(ida_.get(), t, 0, out_.get()), "IDAGetDky");
-        consistent_.project(t, &history_, out_.data());
+    // A row at a corner reads the sources just before it.
+    void emit_interpolated(TransientSink& sink, double t, bool at_corner, double reached) {
+        const double at = std::min(t, reached);
+        const double sources_at = at_corner ? just_before(reached) : t;
+        check(IDAGetDky(ida_.get(), at, 0, out_.get()), "IDAGetDky");
+        consistent_.project(sources_at, &history_, out_.data());
         std::span<const double> rates;
         if (sink.needs_rates()) {
-            check(IDAGetDky(ida_.get(), t, 1, out_rate_.get()), "IDAGetDky");
-            consistent_.project_rates(t, &history_, out_rate_.data());
+            check(IDAGetDky(ida_.get(), at, 1, out_rate_.get()), "IDAGetDky");
+            consistent_.project_rates(sources_at, &history_, out_rate_.data());
             rates = rates_.of(out_.data(), out_rate_.data());
         }
         std::span<const double> integrals;

@@ -114,7 +114,7 @@ public:
         stats_.linear_solver = "none";
         std::vector<double> grid = output_grid(tran);
         std::vector<double> corners = system_.breakpoints(0.0, tran.tstop);
-        const std::vector<double> held_row = held_start_row(spec_, x0);
+        const std::vector<double> held_row = operating_point_row(spec_, x0);
         const std::vector<double> at_rest(n0_, 0.0);
         history_.hold(x0);
         std::copy(x0.begin(), x0.end(), z_.begin());
@@ -136,7 +136,7 @@ public:
                 integrate(from, t);
             }
             t_done = std::max(t_done, t);
-            if (t > 0.0) solve(t, sink.needs_rates());
+            if (t > 0.0) solve(at_corner(corners, t, tran.tstop) ? just_before(t) : t, sink.needs_rates());
             SolutionView view{t, std::span<const double>(z_).first(n0_),
                               sink.needs_rates() ? rates_.of(z_, zdot_) : std::span<const double>{}, integrals_};
             if (t <= 0.0 && !held_row.empty()) view = SolutionView{t, held_row, at_rest, integrals_};
@@ -148,6 +148,11 @@ public:
 
 private:
     const DelayedSignals* delayed() const { return history_.empty() ? nullptr : &history_; }
+
+    static bool at_corner(const std::vector<double>& corners, double t, double tstop) {
+        auto near = std::lower_bound(corners.begin(), corners.end(), t - corner_tolerance(tstop));
+        return near != corners.end() && *near <= t + corner_tolerance(tstop);
+    }
 
     void solve(double t, bool with_rates) {
         std::fill(z_.begin(), z_.end(), 0.0);

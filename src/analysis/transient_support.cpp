@@ -17,8 +17,8 @@ std::vector<double> initial_state(const MnaSystem& system, const AnalysisSpec& s
     return x0;
 }
 
-std::vector<double> held_start_row(const AnalysisSpec& spec, const std::vector<double>& start) {
-    if (spec.tran->uic || spec.initial_conditions.empty()) return {};
+std::vector<double> operating_point_row(const AnalysisSpec& spec, const std::vector<double>& start) {
+    if (spec.tran->uic) return {};
     return start;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Internal to the transient analysis: what the integrating and the
 // evaluating run share.
+#include <cmath>
 #include <span>
 #include <string>
 #include <vector>
@@ -15,11 +16,21 @@ namespace gravelsim {
 // elements' IC= values and the .ic node values.
 std::vector<double> initial_state(const MnaSystem& system, const AnalysisSpec& spec);
 
-// The row at t = 0 of a run started from an operating point with .ic holds
-// is that operating point, held nodes and all, at rest, as in ngspice; the
-// holds are released as the transient starts (the rows after it). Empty
-// when the row at t = 0 is the consistent start itself.
-std::vector<double> held_start_row(const AnalysisSpec& spec, const std::vector<double>& start);
+// Rows at a source corner are limits from the left, as in ngspice: the
+// state the step arriving there reaches, with the sources' slopes before
+// the corner (a capacitor across a ramping source still carries the ramp's
+// current at its end). So the row at t = 0 of a run started from its
+// operating point is that operating point at rest (held .ic nodes and all),
+// and the holds are released as the transient starts. Empty under UIC,
+// whose row at t = 0 is the consistent start itself.
+std::vector<double> operating_point_row(const AnalysisSpec& spec, const std::vector<double>& start);
+
+// Where a row at a corner reads the sources: just before it.
+inline double just_before(double t) { return std::nextafter(t, -1e300); }
+
+// Rows within this of a corner are at the corner (its time and the grid's
+// differ by rounding).
+inline double corner_tolerance(double tstop) { return 1e-12 * std::abs(tstop); }
 
 // The most steps a healthy run may take: .options maxsteps where given,
 // else a budget that grows with the run (output rows, source corners and

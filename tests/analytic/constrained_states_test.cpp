@@ -171,7 +171,11 @@ L1 1 0 2m
 )");
     const double w = 2 * pi * f;
     EXPECT_LT(relative_error(table, "i(l1)", sampled(table, [&](double t) { return amplitude * std::sin(w * t); })), 1e-12);
-    EXPECT_LT(relative_error(table, "v(1)", sampled(table, [&](double t) { return l * amplitude * w * std::cos(w * t); })),
+    // The row at t = 0 is the operating point (L1 a short, v = 0); the sine
+    // starts there, so the rows after it carry L dI/dt.
+    EXPECT_LT(relative_error(table, "v(1)", sampled(table, [&](double t) {
+                  return t == 0 ? 0.0 : l * amplitude * w * std::cos(w * t);
+              })),
               1e-12);
 }
 

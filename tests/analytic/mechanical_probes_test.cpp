@@ -76,13 +76,18 @@ TEST(MechanicalRoad, WheelbaseDelay_RearInputIsFrontInputShiftedByDOverV) {
                br = table.values("i(br)"), vf = table.values("v(roadf)"), vr = table.values("v(roadr)");
     const double kA = k_spring * amp, kH = k_spring * bump_h, slope = amp * 2 * pi * speed / lambda;
     double shift_sine = 0, shift_bump = 0, shift_velocity = 0;
-    for (std::size_t n = shift_rows; n < table.rows.size(); ++n) {
+    // From shift_rows + 1: row 0 is the operating point, where the front road is still.
+    for (std::size_t n = shift_rows + 1; n < table.rows.size(); ++n) {
         shift_sine = std::max(shift_sine, std::abs(fr[n] - ff[n - shift_rows]) / kA);
         shift_bump = std::max(shift_bump, std::abs(br[n] - bf[n - shift_rows]) / kH);
         shift_velocity = std::max(shift_velocity, std::abs(vr[n] - vf[n - shift_rows]) / slope);
     }
     // Every row against the profile itself, y(v t - offset), before D/v too:
-    // the sine road extends behind the start, the bump is flat there.
+    // the sine road extends behind the start, the bump is flat there. The
+    // row at t = 0 is the operating point, where a displacement source is
+    // held still (velocity 0); the road moves from the next row on.
+    EXPECT_EQ(vf[0], 0.0);
+    EXPECT_EQ(vr[0], 0.0);
     double exact_sine = 0, exact_bump = 0, exact_velocity = 0;
     for (std::size_t n = 0; n < table.rows.size(); ++n) {
         const double t = table.rows[n][0];
@@ -90,6 +95,7 @@ TEST(MechanicalRoad, WheelbaseDelay_RearInputIsFrontInputShiftedByDOverV) {
                                std::abs(fr[n] - k_spring * sine_road(speed * t - wheelbase)) / kA});
         exact_bump = std::max({exact_bump, std::abs(bf[n] - k_spring * bump_road(speed * t)) / kH,
                                std::abs(br[n] - k_spring * bump_road(speed * t - wheelbase)) / kH});
+        if (n == 0) continue;
         exact_velocity = std::max({exact_velocity, std::abs(vf[n] - speed * sine_slope(speed * t)) / slope,
                                    std::abs(vr[n] - speed * sine_slope(speed * t - wheelbase)) / slope});
     }
@@ -180,19 +186,25 @@ TEST(MechanicalProbes, SinVelocity_XAPE_MatchIntegralDerivativeAndDampedEnergy) 
     }
 }
 
-// At t = 0 the node's acceleration is the source's rate V W, from the
-// operating point and under UIC alike.
-TEST(MechanicalProbes, SinVelocity_AccelerationAtTimeZero_IsSourceRate) {
+// At t = 0 the source starts to move (a corner of the SIN): under UIC the
+// row there is the start itself, and the node's acceleration is the
+// source's rate V W; from an operating point the row is that operating
+// point, at rest, as ngspice reports it (the limit from before the start).
+// The next row is V W cos(W tstep) either way.
+TEST(MechanicalProbes, SinVelocity_AccelerationAtTimeZero_IsSourceRateUnderUicAndRestFromOperatingPoint) {
     const SinVelocity s;
     for (bool uic : {false, true}) {
         Table table = simulate(fmt::format("A node driven by a SIN velocity\nvelocity u n 0 SIN(0 {} {})\n"
                                            "damper d n 0 b={}\n.tran 1m 3{}\n.print tran a(n)\n.end\n",
                                            s.vel, s.f, s.b, uic ? " uic" : ""));
-        ASSERT_FALSE(table.rows.empty());
+        ASSERT_GT(table.rows.size(), 1u);
         const double a0 = table.rows[0][1];
         std::printf("[ accuracy ] a(n) at t = 0 (%s): %.9g, exact V W = %.9g\n", uic ? "UIC" : "operating point", a0,
                     s.vel * s.w());
-        EXPECT_NEAR(a0, s.vel * s.w(), 1e-3 * s.vel * s.w()) << (uic ? "UIC" : "operating point");
+        if (uic) EXPECT_NEAR(a0, s.vel * s.w(), 1e-3 * s.vel * s.w());
+        else EXPECT_EQ(a0, 0.0);
+        const double a1 = s.vel * s.w() * std::cos(s.w() * 1e-3);
+        EXPECT_NEAR(table.rows[1][1], a1, 1e-3 * s.vel * s.w()) << (uic ? "UIC" : "operating point");
     }
 }
 

@@ -1,0 +1,132 @@
+"""The verdict on one circuit: ngspice default, gravelsim, and if they
+disagree the tight ngspice that decides.
+
+Outcomes: pass, fail (gravelsim exit 1), refused (exit 2), wrong (exit 0 but
+off the tight reference), crash (other exits, signals, timeouts, unreadable
+output), invalid (default ngspice cannot run it: not a test), undecided
+(gravelsim disagrees with default ngspice and no converged tight reference
+could be had).
+
+"wrong" needs more than disagreeing with tight ngspice: the reference must
+have converged, so that one that has not (an undamped LC resonance far above
+1/tstep drifts in phase under the tight settings) never convicts gravelsim.
+Converged means default and tight agree to half the tolerance, or else a
+tighter run (tmax = tstep/250) agrees with the tight one to half the
+tolerance and gravelsim is off it too; agreeing with the tighter run is a
+pass, a failed or unconverged tighter run "undecided".
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+from dataclasses import dataclass
+
+import compare
+import gravelsim
+import ngspice
+from circuit import Circuit
+
+OUTCOMES = ["pass", "fail", "refused", "wrong", "crash", "undecided", "invalid"]
+
+
+@dataclass
+class Verdict:
+    outcome: str
+    message: str = ""                 # gravelsim's, or ngspice's for invalid/undecided
+    worst: str = ""
+    error: float = 0.0                # worst error against the deciding reference
+    reference: str = ""               # "default", "tight" or "tighter"
+    note: str = ""
+    default_cmp: compare.Comparison | None = None
+    tight_cmp: compare.Comparison | None = None
+    tighter_cmp: compare.Comparison | None = None
+    gs_kind_on_invalid: str = ""      # what gravelsim did with a circuit ngspice refused
+
+
+def skip_t0(c: Circuit) -> bool:
+    return c.uic
+
+
+class Scratch:
+    """A private directory per evaluation, removed afterwards."""
+
+    def __enter__(self):
+        self.path = tempfile.mkdtemp(prefix="difftest-")
+        return self.path
+
+    def __exit__(self, *exc):
+        shutil.rmtree(self.path, ignore_errors=True)
+
+
+def judge(c: Circuit, gs, ng, d: str, timeout: float, always_tight: bool = False) -> Verdict:
+    """The verdict on a gravelsim run that exited 0, given default ngspice's."""
+    probes = c.probes()
+    cmp = lambda ref: compare.compare(ref, gs, probes, skip_t0(c), c)
+    dc = cmp(ng)
+    if dc.ok and not always_tight:
+        return Verdict("pass", worst=dc.worst, error=dc.worst_error, reference="default",
+                       default_cmp=dc)
+    tg, rung = ngspice.run_tight(c, d, timeout)
+    if not tg.ok:
+        if dc.ok:
+            return Verdict("pass", worst=dc.worst, error=dc.worst_error, reference="default",
+                           default_cmp=dc, note=f"tight ngspice failed: {tg.message}")
+        return Verdict("undecided", tg.message, worst=dc.worst, error=dc.worst_error,
+                       reference="default", default_cmp=dc,
+                       note="off default ngspice; tight ngspice failed")
+    tc = cmp(tg)
+    ladder = "" if rung == 0 else " [tight = " + " ".join(
+        f"{k}={v}" for k, v in ngspice.TIGHT_LADDER[rung].items()) + "]"
+    if dc.ok:
+        # only with always_tight (replay): the verdict stays the pipeline's
+        return Verdict("pass", worst=dc.worst, error=dc.worst_error, reference="default",
+                       default_cmp=dc, tight_cmp=tc,
+                       note="" if tc.ok else f"off tight ngspice ({tc.worst} {tc.worst_error:.1e}){ladder}")
+    off = f"default ngspice was off ({dc.worst} {dc.worst_error:.1e}){ladder}"
+    if tc.ok:
+        return Verdict("pass", worst=tc.worst, error=tc.worst_error, reference="tight",
+                       default_cmp=dc, tight_cmp=tc, note=off)
+    # Off both. Before calling it wrong, the reference must have converged:
+    # default and tight ngspice agreeing with each other is enough; if they
+    # do not, a tighter run must agree with the tight one.
+    spread = compare.compare(tg, ng, probes, skip_t0(c), c, times=gs.time)
+    if spread.worst_error <= compare.TOLERANCE / 2:
+        return Verdict("wrong", worst=tc.worst, error=tc.worst_error, reference="tight",
+                       default_cmp=dc, tight_cmp=tc,
+                       note=f"default and tight ngspice agree to {spread.worst_error:.1e}{ladder}")
+    tt = ngspice.run_tighter(c, d, rung, timeout)
+    if not tt.ok:
+        return Verdict("undecided", tt.message, worst=tc.worst, error=tc.worst_error,
+                       reference="tight", default_cmp=dc, tight_cmp=tc,
+                       note="off tight ngspice, which is off default; tighter ngspice failed")
+    ttc = cmp(tt)
+    if ttc.ok:
+        return Verdict("pass", worst=ttc.worst, error=ttc.worst_error, reference="tighter",
+                       default_cmp=dc, tight_cmp=tc, tighter_cmp=ttc,
+                       note=f"default and tight ngspice were off ({tc.worst} {tc.worst_error:.1e}){ladder}")
+    spread = compare.compare(tt, tg, probes, skip_t0(c), c, times=gs.time)
+    if spread.worst_error > compare.TOLERANCE / 2:
+        return Verdict("undecided", "ngspice has not converged", worst=ttc.worst,
+                       error=ttc.worst_error, reference="tighter", default_cmp=dc,
+                       tight_cmp=tc, tighter_cmp=ttc,
+                       note=f"tight and tighter ngspice differ by {spread.worst_error:.1e} "
+                            f"({spread.worst}){ladder}")
+    return Verdict("wrong", worst=ttc.worst, error=ttc.worst_error, reference="tighter",
+                   default_cmp=dc, tight_cmp=tc, tighter_cmp=ttc,
+                   note=f"tight and tighter ngspice agree to {spread.worst_error:.1e}{ladder}")
+
+
+def evaluate(c: Circuit, binary: str, timeout: float = 60.0, always_tight: bool = False,
+             check_invalid_gs: bool = True) -> Verdict:
+    with Scratch() as d:
+        ng = ngspice.run(c, d, timeout=timeout)
+        if not ng.ok:
+            v = Verdict("invalid", ng.message)
+            if check_invalid_gs:
+                v.gs_kind_on_invalid = gravelsim.run(c.render(), binary, d, timeout).kind
+            return v
+        gs = gravelsim.run(c.render(), binary, d, timeout)
+        if gs.kind != "ok":
+            return Verdict(gs.kind, gs.message)
+        return judge(c, gs, ng, d, timeout, always_tight)

@@ -1,0 +1,121 @@
+"""A small dense MNA of a linear circuit, in numpy.
+
+The generator uses it for two things ngspice would otherwise tell us only
+after a run: whether the equations are singular (so it can retry instead of
+emitting an invalid circuit), and the DC operating point at t = 0, from
+which a *consistent* UIC start (IC= on every C and L, .ic on nodes) is set.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from circuit import Circuit
+
+# Elements with a branch-current unknown (L only where it is not a conductance).
+BRANCH_KINDS = "VEHL"
+
+
+def _matrix(c: Circuit, mode: str, h: float | None = None):
+    nodes = c.nodes()
+    ni = {n: i for i, n in enumerate(nodes)}
+    branches = [e.name for e in c.elements if e.kind in BRANCH_KINDS]
+    bi = {name.lower(): len(nodes) + k for k, name in enumerate(branches)}
+    n = len(nodes) + len(branches)
+    A = np.zeros((n, n))
+    rhs = np.zeros(n)
+
+    def idx(node):
+        return None if node == "0" else ni[node]
+
+    def add(r, col, v):
+        if r is not None and col is not None:
+            A[r, col] += v
+
+    for e in c.elements:
+        a, b = idx(e.nodes[0]), idx(e.nodes[1])
+        k = e.kind
+        if k == "R" or (k == "C" and mode == "tran"):
+            g = 1.0 / e.value if k == "R" else e.value / h
+            add(a, a, g); add(b, b, g); add(a, b, -g); add(b, a, -g)
+        elif k in "VEHL":
+            br = bi[e.name.lower()]
+            add(a, br, 1.0); add(b, br, -1.0)
+            add(br, a, 1.0); add(br, b, -1.0)
+            if k == "V":
+                rhs[br] = e.value
+            elif k == "E":
+                cp, cn = idx(e.nodes[2]), idx(e.nodes[3])
+                add(br, cp, -e.value); add(br, cn, e.value)
+            elif k == "H":
+                ctrl = bi.get((e.control or "").lower())
+                if ctrl is None:
+                    raise KeyError(e.control)
+                A[br, ctrl] -= e.value
+            elif k == "L" and mode == "tran":
+                A[br, br] -= e.value / h
+        elif k == "I":
+            if a is not None:
+                rhs[a] -= e.value
+            if b is not None:
+                rhs[b] += e.value
+        elif k == "G":
+            cp, cn = idx(e.nodes[2]), idx(e.nodes[3])
+            add(a, cp, e.value); add(a, cn, -e.value)
+            add(b, cp, -e.value); add(b, cn, e.value)
+        elif k == "F":
+            ctrl = bi.get((e.control or "").lower())
+            if ctrl is None:
+                raise KeyError(e.control)
+            add(a, ctrl, e.value); add(b, ctrl, -e.value)
+    return A, rhs, nodes, branches
+
+
+def _singular(A: np.ndarray) -> bool:
+    """Singular after row and column equilibration: values spanning 1e-3..1e12
+    ohm make the raw condition number meaningless."""
+    if A.size == 0:
+        return False
+    M = np.abs(A.copy())
+    r = np.ones(A.shape[0])
+    s = np.ones(A.shape[1])
+    for _ in range(3):
+        rm = (M * s).max(axis=1) * r
+        if (rm == 0).any():
+            return True
+        r = r / rm
+        cm = ((M * r[:, None]) * s).max(axis=0)
+        if (cm == 0).any():
+            return True
+        s = s / cm
+    S = A * r[:, None] * s
+    sv = np.linalg.svd(S, compute_uv=False)
+    return not np.isfinite(sv).all() or sv[-1] < 1e-11 * sv[0]
+
+
+def singular(c: Circuit) -> bool:
+    """Whether the system ngspice must solve first is singular: the DC
+    operating point, or under UIC the first transient step."""
+    try:
+        if c.uic:
+            A, _, _, _ = _matrix(c, "tran", h=c.tstep / 10)
+        else:
+            A, _, _, _ = _matrix(c, "dc")
+    except (KeyError, ZeroDivisionError):
+        return True
+    return _singular(A)
+
+
+def dc_op(c: Circuit):
+    """(node voltages, branch currents) at t = 0 with capacitors open and
+    inductors shorted, or None if the DC system is singular."""
+    try:
+        A, rhs, nodes, branches = _matrix(c, "dc")
+    except (KeyError, ZeroDivisionError):
+        return None
+    if _singular(A):
+        return None
+    x = np.linalg.solve(A, rhs)
+    v = {n: float(x[i]) for i, n in enumerate(nodes)}
+    i = {name.lower(): float(x[len(nodes) + k]) for k, name in enumerate(branches)}
+    return v, i
