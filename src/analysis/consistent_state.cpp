@@ -80,6 +80,9 @@ void residual_of(const LinearDae& dae, std::span<const double> f, std::span<cons
 struct ConsistentState::Factorised {
     SparseLu m;
     std::unique_ptr<PivotSolve> rates;
+    std::unique_ptr<PivotSolve> original_c;  // C of the MNA equations, for charges and impulses
+    SparseLu original_m;                     // M of the MNA equations on its pivot block
+    std::vector<int> original_m_rows, original_m_cols;
 };
 
 ConsistentState::ConsistentState(const MnaSystem& system, const TransientForm& form)
@@ -93,11 +96,33 @@ ConsistentState::ConsistentState(const MnaSystem& system, const TransientForm& f
     b_.resize(static_cast<Eigen::Index>(w_.size()));
 
     // The impulse responses of the original network, one per hidden constraint.
-    if (form.hidden().empty()) return;
     const DaeStructure& o = form.original_structure();
     const LinearDae& dae0 = system.dae();
     const std::size_t n0 = system.size();
-    PivotSolve c0(dae0, o.c);
+    factorised_->original_c = std::make_unique<PivotSolve>(dae0, o.c);
+    if (form.hidden().empty()) return;
+    {
+        // The pivot block of the original M, for project_original.
+        auto& rows_m = factorised_->original_m_rows;
+        auto& cols_m = factorised_->original_m_cols;
+        rows_m = o.m_rank.pivot_rows;
+        cols_m = o.m_rank.pivot_cols;
+        std::vector<int> row_slot(static_cast<std::size_t>(o.m.rows()), -1), col_slot(static_cast<std::size_t>(o.m.cols()), -1);
+        for (std::size_t k = 0; k < rows_m.size(); ++k) row_slot[static_cast<std::size_t>(rows_m[k])] = static_cast<int>(k);
+        for (std::size_t k = 0; k < cols_m.size(); ++k) col_slot[static_cast<std::size_t>(cols_m[k])] = static_cast<int>(k);
+        std::vector<Eigen::Triplet<double>> triplets;
+        for (Eigen::Index k = 0; k < o.m.outerSize(); ++k)
+            for (Eigen::SparseMatrix<double>::InnerIterator it(o.m, k); it; ++it) {
+                int r = row_slot[static_cast<std::size_t>(it.row())], c = col_slot[static_cast<std::size_t>(it.col())];
+                if (r >= 0 && c >= 0) triplets.emplace_back(r, c, it.value());
+            }
+        const auto size = static_cast<Eigen::Index>(rows_m.size());
+        Eigen::SparseMatrix<double> block(size, size);
+        block.setFromTriplets(triplets.begin(), triplets.end());
+        block.makeCompressed();
+        factorise(factorised_->original_m, block, "the network's algebraic equations");
+    }
+    PivotSolve& c0 = *factorised_->original_c;
     std::vector<double> rhs(n0), u(n0);
     const auto& starts = dae0.column_starts();
     const auto& rows = dae0.row_indices();
@@ -173,11 +198,52 @@ void ConsistentState::apply_jump(double t, const DelayedSignals* history, std::s
         for (std::size_t j = 0; j < x.size(); ++j) x[j] += mu[static_cast<Eigen::Index>(q)] * impulse_response_[q][static_cast<Eigen::Index>(j)];
 }
 
+void ConsistentState::project_original(double t, const DelayedSignals* history, std::span<double> x) {
+    const auto& rows_m = factorised_->original_m_rows;
+    if (rows_m.empty()) return;
+    const DaeStructure& o = form_.original_structure();
+    const LinearDae& dae0 = system_.dae();
+    std::vector<double> f0(dae0.size());
+    sources_.mna(t, history, 0, f0);
+    const auto& starts = dae0.row_starts();
+    const auto& columns = dae0.row_columns();
+    const auto& g = dae0.row_g();
+    Eigen::VectorXd b(static_cast<Eigen::Index>(rows_m.size()));
+    for (std::size_t k = 0; k < rows_m.size(); ++k) {
+        double sum = 0.0;
+        for (const auto& [i, wi] : o.w()[static_cast<std::size_t>(rows_m[k])]) {
+            double r = f0[static_cast<std::size_t>(i)];
+            for (int s = starts[static_cast<std::size_t>(i)]; s < starts[static_cast<std::size_t>(i) + 1]; ++s)
+                r -= g[static_cast<std::size_t>(s)] * x[static_cast<std::size_t>(columns[static_cast<std::size_t>(s)])];
+            sum += wi * r;
+        }
+        b[static_cast<Eigen::Index>(k)] = sum;
+    }
+    Eigen::VectorXd a = factorised_->original_m.solve(b);
+    const auto& cols_m = factorised_->original_m_cols;
+    for (std::size_t k = 0; k < cols_m.size(); ++k)
+        for (const auto& [j, vj] : o.v()[static_cast<std::size_t>(cols_m[k])]) x[static_cast<std::size_t>(j)] += vj * a[static_cast<Eigen::Index>(k)];
+}
+
 std::vector<int> ConsistentState::restart(double t, const DelayedSignals* history, std::span<double> z,
-                                          std::span<double> zdot) {
+                                          std::span<double> zdot, std::span<const double> charges) {
     const std::size_t n0 = form_.original_size();
+    const LinearDae& dae0 = system_.dae();
+    if (!charges.empty()) {
+        // z += u with C u = charges - C z: the charges given, the rest unchanged.
+        std::vector<double> missing(charges.begin(), charges.end()), u(n0);
+        const auto& starts = dae0.column_starts();
+        const auto& rows = dae0.row_indices();
+        const auto& c = dae0.c_values();
+        for (std::size_t j = 0; j < n0; ++j)
+            for (int s = starts[j]; s < starts[j + 1]; ++s)
+                missing[static_cast<std::size_t>(rows[static_cast<std::size_t>(s)])] -= c[static_cast<std::size_t>(s)] * z[j];
+        factorised_->original_c->solve(missing, u);
+        for (std::size_t j = 0; j < n0; ++j) z[j] += u[j];
+    }
     std::vector<double> before(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(n0));
     if (!impulse_response_.empty()) apply_jump(t, history, z.first(n0));
+    project_original(t, history, z.first(n0));
     std::fill(z.begin() + static_cast<std::ptrdiff_t>(n0), z.end(), 0.0);
     project(t, history, z);
     // z' from the differential equations C z' = f - G z, then its V-part
@@ -191,7 +257,6 @@ std::vector<int> ConsistentState::restart(double t, const DelayedSignals* histor
     // algebraic unknowns, and the common mode of a floating capacitor, move
     // freely and are not reported.
     std::vector<int> jumped;
-    const LinearDae& dae0 = system_.dae();
     const auto& starts = dae0.row_starts();
     const auto& columns = dae0.row_columns();
     const auto& c = dae0.row_c();

@@ -43,13 +43,20 @@ public:
     void project(double t, const DelayedSignals* history, std::span<double> z);
     void project_rates(double t, const DelayedSignals* history, std::span<double> zdot);
     // z holds the state before t on its first original_size() entries (the
-    // rest is ignored); on return z and zdot are consistent at t. Returns
-    // the unknowns whose charge or flux jumped.
-    std::vector<int> restart(double t, const DelayedSignals* history, std::span<double> z, std::span<double> zdot);
+    // rest is ignored); on return z and zdot are consistent at t. With
+    // `charges` (the rows of C x, under UIC) the state first takes them on.
+    // Returns the rows of C x (charges, fluxes) that jumped.
+    std::vector<int> restart(double t, const DelayedSignals* history, std::span<double> z, std::span<double> zdot,
+                             std::span<const double> charges = {});
 
 private:
     struct Factorised;
     void apply_jump(double t, const DelayedSignals* history, std::span<double> x);
+    // The original network's projection, on the pivot block of its M (which
+    // is singular where the network was reduced): after a jump, the
+    // directions C does not see take the values the original algebraic
+    // equations give them, before the reduced form fixes its own unknowns.
+    void project_original(double t, const DelayedSignals* history, std::span<double> x);
     // Adds V M^{-1} W^T (rhs - G values) to values.
     void correct(std::span<const double> rhs, std::span<double> values);
 

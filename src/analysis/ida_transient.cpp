@@ -196,14 +196,15 @@ public:
         }
     }
 
-    TransientStats execute(const std::vector<double>& x0, TransientSink& sink, const StopRequest* stop) {
+    TransientStats execute(const TransientStart& start, TransientSink& sink, const StopRequest* stop) {
+        const std::vector<double>& x0 = start.x;
         grid_ = output_grid(tran_);
         breakpoints_ = sys_.breakpoints(0.0, tran_.tstop);
-        held_row_ = operating_point_row(spec_, x0);
+        held_row_ = operating_point_row(spec_, start);
         std::copy(x0.begin(), x0.end(), y_.data().begin());
         // Delayed sources read the initial state while it is made consistent.
         record_history(0.0, y_.data(), yp_.data());
-        restart(0.0);
+        restart(0.0, start.charges);
         record_history(0.0, y_.data(), yp_.data());
 
         void* mem = ida_.get();
@@ -393,8 +394,8 @@ private:
     }
 
     // The state just after t, consistent with the network and the sources there.
-    void restart(double t) {
-        std::vector<int> jumped = consistent_.restart(t, &history_, y_.data(), yp_.data());
+    void restart(double t, std::span<const double> charges = {}) {
+        std::vector<int> jumped = consistent_.restart(t, &history_, y_.data(), yp_.data(), charges);
         if (jumped.empty()) return;
         if (jump_count_++ == 0) stats_.warnings.push_back(jump_warning(sys_.circuit(), t, jumped));
     }
@@ -514,7 +515,7 @@ private:
 }  // namespace
 
 TransientStats integrate_with_ida(const MnaSystem& system, const TransientForm& form, const AnalysisSpec& spec,
-                                  const std::vector<double>& start, TransientSink& sink, const StopRequest* stop) {
+                                  const TransientStart& start, TransientSink& sink, const StopRequest* stop) {
     Run run(system, form, spec);
     return run.execute(start, sink, stop);
 }

@@ -49,20 +49,22 @@ std::string singular_culprits(const Eigen::SparseMatrix<double>& a, const Circui
 class FixedVoltages final : public TopologyGraph {
 public:
     void dc_path(Unknown, Unknown, const Element&) override {}
-    void voltage_constraint(Unknown a, Unknown b, const Element& by) override { edges.push_back({a, b, &by}); }
-    void inductive(Unknown a, Unknown b, const Element& by) override { edges.push_back({a, b, &by}); }
+    void voltage_constraint(Unknown a, Unknown b, const Element& by) override { edges.push_back({a, b, &by, false}); }
+    void inductive(Unknown a, Unknown b, const Element& by) override { edges.push_back({a, b, &by, true}); }
     void capacitive(Unknown, Unknown, const Element&) override {}
     void touches(Unknown, const Element&) override {}
     struct Edge {
         Unknown a, b;
         const Element* by;
+        bool inductor;
     };
     std::vector<Edge> edges;
 };
 
 // The elements through which `node` is tied by fixed voltages to ground or
 // to another held node; empty if it is not.
-std::vector<std::string> fixers_of(const FixedVoltages& graph, Unknown node, const std::vector<NodeInitialCondition>& held) {
+std::vector<std::string> fixers_of(const FixedVoltages& graph, Unknown node, const std::vector<NodeInitialCondition>& held,
+                                   bool through_inductors) {
     std::vector<std::pair<Unknown, const Element*>> came_from;  // visited node, edge used to reach it
     std::vector<Unknown> queue{node};
     came_from.emplace_back(node, nullptr);
@@ -77,6 +79,7 @@ std::vector<std::string> fixers_of(const FixedVoltages& graph, Unknown node, con
     for (std::size_t head = 0; head < queue.size(); ++head) {
         Unknown u = queue[head];
         for (const auto& e : graph.edges) {
+            if (e.inductor && !through_inductors) continue;
             Unknown other = e.a == u ? e.b : (e.b == u ? e.a : u);
             if (other == u || visited(other)) continue;
             came_from.emplace_back(other, e.by);
@@ -99,6 +102,28 @@ std::vector<std::string> fixers_of(const FixedVoltages& graph, Unknown node, con
 }
 
 }  // namespace
+
+std::vector<NodeInitialCondition> holds_to_apply(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
+                                                 std::vector<std::string>& warnings) {
+    if (held.empty()) return held;
+    FixedVoltages graph;
+    for (const auto& e : system.circuit().elements()) e->describe_topology(graph);
+    std::vector<NodeInitialCondition> kept;
+    for (const auto& ic : held) {
+        std::vector<std::string> fixers = fixers_of(graph, ic.node, kept, false);
+        if (fixers.empty()) {
+            kept.push_back(ic);
+            continue;
+        }
+        std::string list;
+        for (std::size_t k = 0; k < fixers.size(); ++k) list += (k ? ", " : "") + fixers[k];
+        warnings.push_back(fmt::format(".ic {}={:g} is not applied: {} already fix{} that node's voltage, which the "
+                                       "operating point keeps",
+                                       system.circuit().unknown_name(ic.node), ic.value, list,
+                                       fixers.size() == 1 ? "es" : ""));
+    }
+    return kept;
+}
 
 std::vector<double> solve_operating_point(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
                                           double t) {
@@ -146,14 +171,15 @@ std::vector<double> solve_operating_point(const MnaSystem& system, const std::ve
         FixedVoltages graph;
         for (const auto& e : system.circuit().elements()) e->describe_topology(graph);
         for (const auto& ic : held) {
-            std::vector<std::string> fixers = fixers_of(graph, ic.node, held);
+            std::vector<std::string> fixers = fixers_of(graph, ic.node, held, true);
             if (fixers.empty()) continue;
             std::string list;
             for (std::size_t k = 0; k < fixers.size(); ++k) list += (k ? ", " : "") + fixers[k];
             const std::string& label = system.circuit().unknown_name(ic.node);
             throw SimulationError(fmt::format(
                 "the DC operating point is singular: .ic {}={:g} holds a node whose voltage the network already fixes "
-                "at DC (through {}); remove that .ic value, or use '.tran ... uic' to start from it instead",
+                "at DC (through {}; an inductor is a short there); remove that .ic value, or use '.tran ... uic' to "
+                "start from it instead",
                 label, ic.value, list));
         }
     }

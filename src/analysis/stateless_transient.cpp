@@ -109,16 +109,17 @@ public:
         for (const auto& q : system.circuit().integrands) integrands_need_rates_ = integrands_need_rates_ || q->needs_rates();
     }
 
-    TransientStats execute(const std::vector<double>& x0, TransientSink& sink, const StopRequest* stop) {
+    TransientStats execute(const TransientStart& start, TransientSink& sink, const StopRequest* stop) {
+        const std::vector<double>& x0 = start.x;
         const TranSpec& tran = *spec_.tran;
         stats_.linear_solver = "none";
         std::vector<double> grid = output_grid(tran);
         std::vector<double> corners = system_.breakpoints(0.0, tran.tstop);
-        const std::vector<double> held_row = operating_point_row(spec_, x0);
+        const std::vector<double> held_row = operating_point_row(spec_, start);
         const std::vector<double> at_rest(n0_, 0.0);
         history_.hold(x0);
         std::copy(x0.begin(), x0.end(), z_.begin());
-        std::vector<int> jumped = consistent_.restart(0.0, delayed(), z_, zdot_);
+        std::vector<int> jumped = consistent_.restart(0.0, delayed(), z_, zdot_, start.charges);
         if (!jumped.empty()) stats_.warnings.push_back(jump_warning(system_.circuit(), 0.0, jumped));
         history_.hold(std::span<const double>(z_).first(n0_));
         double t_done = 0.0;
@@ -230,7 +231,7 @@ private:
 }  // namespace
 
 TransientStats evaluate_without_states(const MnaSystem& system, const TransientForm& form, const AnalysisSpec& spec,
-                                       const std::vector<double>& start, TransientSink& sink, const StopRequest* stop) {
+                                       const TransientStart& start, TransientSink& sink, const StopRequest* stop) {
     Evaluation run(system, form, spec);
     return run.execute(start, sink, stop);
 }

@@ -14,11 +14,12 @@ TransientStats run_transient(const MnaSystem& system, const AnalysisSpec& spec, 
     if (system.size() == 0) throw SimulationError("the circuit has no unknowns to integrate");
     try {
         // The operating point first, as in ngspice: its failure is the one a user expects to read.
-        std::vector<double> start = initial_state(system, spec);
+        TransientStart start = initial_state(system, spec);
         TransientForm form(system);
         TransientStats stats = form.stateless() ? evaluate_without_states(system, form, spec, start, sink, stop)
                                                 : integrate_with_ida(system, form, spec, start, sink, stop);
         stats.notes.insert(stats.notes.begin(), form.notes().begin(), form.notes().end());
+        stats.warnings.insert(stats.warnings.begin(), start.warnings.begin(), start.warnings.end());
         return stats;
     } catch (const sundials::SundialsError& e) {
         throw SimulationError(std::string("transient analysis: ") + e.what());

@@ -2,17 +2,18 @@
 // Internal to the transient analysis: the two ways a TransientForm is run.
 #include "gravelsim/analysis/transient.hpp"
 #include "transient_form.hpp"
+#include "transient_support.hpp"
 
 namespace gravelsim {
 
 // A network with states: SUNDIALS IDAS integrates the form.
-// `start` holds the MNA unknowns at t = 0 before they are made consistent.
+// `start` is where the run begins, before it is made consistent.
 TransientStats integrate_with_ida(const MnaSystem& system, const TransientForm& form, const AnalysisSpec& spec,
-                                  const std::vector<double>& start, TransientSink& sink, const StopRequest* stop);
+                                  const TransientStart& start, TransientSink& sink, const StopRequest* stop);
 
 // A network without states (resistive, or reduced to algebraic equations):
 // nothing to integrate; every output row is solved for directly.
 TransientStats evaluate_without_states(const MnaSystem& system, const TransientForm& form, const AnalysisSpec& spec,
-                                       const std::vector<double>& start, TransientSink& sink, const StopRequest* stop);
+                                       const TransientStart& start, TransientSink& sink, const StopRequest* stop);
 
 }  // namespace gravelsim

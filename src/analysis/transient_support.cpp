@@ -9,17 +9,31 @@
 
 namespace gravelsim {
 
-std::vector<double> initial_state(const MnaSystem& system, const AnalysisSpec& spec) {
-    if (!spec.tran->uic) return solve_operating_point(system, spec.initial_conditions, 0.0);
-    std::vector<double> x0(system.size(), 0.0);
-    for (const auto& e : system.circuit().elements()) e->apply_initial_condition(x0);
-    for (const auto& ic : spec.initial_conditions) x0[static_cast<std::size_t>(ic.node)] = ic.value;
-    return x0;
+TransientStart initial_state(const MnaSystem& system, const AnalysisSpec& spec) {
+    TransientStart start;
+    if (!spec.tran->uic) {
+        std::vector<NodeInitialCondition> holds = holds_to_apply(system, spec.initial_conditions, start.warnings);
+        start.x = solve_operating_point(system, holds, 0.0);
+        return start;
+    }
+    start.x.assign(system.size(), 0.0);
+    for (const auto& ic : spec.initial_conditions) start.x[static_cast<std::size_t>(ic.node)] = ic.value;
+    // C x0, then each element's own IC= in place of what x0 gives it.
+    start.charges.assign(system.size(), 0.0);
+    const LinearDae& dae = system.dae();
+    const auto& starts = dae.column_starts();
+    const auto& rows = dae.row_indices();
+    const auto& c = dae.c_values();
+    for (std::size_t j = 0; j < dae.size(); ++j)
+        for (int s = starts[j]; s < starts[j + 1]; ++s)
+            start.charges[static_cast<std::size_t>(rows[static_cast<std::size_t>(s)])] += c[static_cast<std::size_t>(s)] * start.x[j];
+    for (const auto& e : system.circuit().elements()) e->add_initial_charge(start.x, start.charges);
+    return start;
 }
 
-std::vector<double> operating_point_row(const AnalysisSpec& spec, const std::vector<double>& start) {
+std::vector<double> operating_point_row(const AnalysisSpec& spec, const TransientStart& start) {
     if (spec.tran->uic) return {};
-    return start;
+    return start.x;
 }
 
 long step_budget(const MnaSystem& system, const AnalysisSpec& spec, std::size_t rows, std::size_t breakpoints) {

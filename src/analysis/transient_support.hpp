@@ -11,10 +11,17 @@
 
 namespace gravelsim {
 
-// The MNA unknowns at t = 0 before they are made consistent: the DC
-// operating point (with .ic nodes held), or under UIC zero plus the
-// elements' IC= values and the .ic node values.
-std::vector<double> initial_state(const MnaSystem& system, const AnalysisSpec& spec);
+// Where a run starts, before it is made consistent: the DC operating point
+// (with the .ic holds it can honour), or under UIC zero plus the .ic node
+// values, with every capacitor's and inductor's own IC= in `charges` (the
+// rows of C x the start must have; empty without UIC, whose start keeps
+// the operating point's).
+struct TransientStart {
+    std::vector<double> x;
+    std::vector<double> charges;
+    std::vector<std::string> warnings;
+};
+TransientStart initial_state(const MnaSystem& system, const AnalysisSpec& spec);
 
 // Rows at a source corner are limits from the left, as in ngspice: the
 // state the step arriving there reaches, with the sources' slopes before
@@ -23,7 +30,7 @@ std::vector<double> initial_state(const MnaSystem& system, const AnalysisSpec& s
 // operating point is that operating point at rest (held .ic nodes and all),
 // and the holds are released as the transient starts. Empty under UIC,
 // whose row at t = 0 is the consistent start itself.
-std::vector<double> operating_point_row(const AnalysisSpec& spec, const std::vector<double>& start);
+std::vector<double> operating_point_row(const AnalysisSpec& spec, const TransientStart& start);
 
 // Where a row at a corner reads the sources: just before it.
 inline double just_before(double t) { return std::nextafter(t, -1e300); }

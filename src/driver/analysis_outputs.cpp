@@ -90,9 +90,13 @@ std::string node_name(const Circuit& circuit, Unknown u) {
 
 }  // namespace
 
-void write_operating_point(const MnaSystem& system, CsvWriter& writer) {
+void write_operating_point(const MnaSystem& system, CsvWriter& writer, const RunReport& report) {
     const Circuit& circuit = system.circuit();
-    std::vector<double> x = solve_operating_point(system, circuit.analysis.initial_conditions, 0.0);
+    std::vector<std::string> warnings;
+    std::vector<NodeInitialCondition> holds = holds_to_apply(system, circuit.analysis.initial_conditions, warnings);
+    if (report.messages != nullptr)
+        for (const auto& w : warnings) std::fputs(fmt::format("gravelsim: warning: {}\n", w).c_str(), report.messages);
+    std::vector<double> x = solve_operating_point(system, holds, 0.0);
     writer.write_header({"quantity", "value"});
     SolutionView view{0.0, x, {}, {}};
     SourceContext ctx{0.0, nullptr};

@@ -15,7 +15,7 @@ struct RunReport {
 };
 
 // Each throws SimulationError when its analysis fails.
-void write_operating_point(const MnaSystem& system, CsvWriter& writer);
+void write_operating_point(const MnaSystem& system, CsvWriter& writer, const RunReport& report);
 // Returns the .meas tran results, in the order of Circuit::measurements (NaN
 // for one that failed, reported on report.messages). With no writer the
 // waveforms are not written (a sweep point keeps only its measurements).

@@ -153,7 +153,7 @@ int run_netlist(const RunRequest& request, std::FILE* messages) {
             if (planned.size() > 1) p.path = output_path_for(*request.output, p.kind);
             p.writer = std::make_unique<CsvWriter>(p.path);
             std::string kind = p.kind;
-            if (kind == "op") write_operating_point(system, *p.writer);
+            if (kind == "op") write_operating_point(system, *p.writer, run_report);
             else if (kind == "tran")
                 tran_measured = write_transient(*circuit, system, p.writer.get(), run_report, request.stop);
             else if (kind == "ac") ac_measured = write_ac(system, *p.writer, run_report);

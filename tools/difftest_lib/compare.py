@@ -24,12 +24,12 @@ at their mid time, removes it and changes a smooth signal by O(h^2). Each
 signal's error is the smaller of the two readings of the reference.
 
 Samples compared: gravelsim's grid times inside the reference's time span,
-except t = 0 when the run is UIC. There the two report different
-conventions, not different physics: ngspice writes no t = 0 row at all and
-its first step resolves an inconsistent start by an impulse, while gravelsim
-writes the start after making it consistent. With .ic and no UIC both write
-the operating point with the .ic nodes still held at t = 0, and it is
-compared. Everything after t = 0 is compared.
+except t = 0 when the run is UIC or has .ic values (evaluate.skip_t0):
+under UIC ngspice writes no t = 0 row at all and its first step resolves an
+inconsistent start by an impulse, while gravelsim writes the start after
+making it consistent; with .ic both write the held operating point, but
+ngspice's 1e10 S hold leaves its rounding in the held nodes' currents.
+Everything after t = 0 is compared.
 """
 
 from __future__ import annotations

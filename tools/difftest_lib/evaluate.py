@@ -44,8 +44,15 @@ class Verdict:
     gs_kind_on_invalid: str = ""      # what gravelsim did with a circuit ngspice refused
 
 
-def skip_t0(c: Circuit) -> bool:
-    return c.uic
+def skip_t0(c: Circuit, gs=None) -> bool:
+    """t = 0 is a convention, not physics, under UIC. With .ic holds both
+    write the held operating point there, but ngspice holds a node by a
+    1e10 S Norton source, whose rounding reaches the currents of the held
+    nodes (i(v1) = -1.049e-5 for the exact -1e-5 through a 20 kohm) and
+    which, where the hold yields to a source, shows as the source carrying
+    the hold's current (2e9 A). So t = 0 is compared under neither."""
+    del gs
+    return c.uic or bool(c.node_ics)
 
 
 class Scratch:
@@ -62,7 +69,7 @@ class Scratch:
 def judge(c: Circuit, gs, ng, d: str, timeout: float, always_tight: bool = False) -> Verdict:
     """The verdict on a gravelsim run that exited 0, given default ngspice's."""
     probes = c.probes()
-    cmp = lambda ref: compare.compare(ref, gs, probes, skip_t0(c), c)
+    cmp = lambda ref: compare.compare(ref, gs, probes, skip_t0(c, gs), c)
     dc = cmp(ng)
     if dc.ok and not always_tight:
         return Verdict("pass", worst=dc.worst, error=dc.worst_error, reference="default",
@@ -90,7 +97,7 @@ def judge(c: Circuit, gs, ng, d: str, timeout: float, always_tight: bool = False
     # Off both. Before calling it wrong, the reference must have converged:
     # default and tight ngspice agreeing with each other is enough; if they
     # do not, a tighter run must agree with the tight one.
-    spread = compare.compare(tg, ng, probes, skip_t0(c), c, times=gs.time)
+    spread = compare.compare(tg, ng, probes, skip_t0(c, gs), c, times=gs.time)
     if spread.worst_error <= compare.TOLERANCE / 2:
         return Verdict("wrong", worst=tc.worst, error=tc.worst_error, reference="tight",
                        default_cmp=dc, tight_cmp=tc,
@@ -105,7 +112,7 @@ def judge(c: Circuit, gs, ng, d: str, timeout: float, always_tight: bool = False
         return Verdict("pass", worst=ttc.worst, error=ttc.worst_error, reference="tighter",
                        default_cmp=dc, tight_cmp=tc, tighter_cmp=ttc,
                        note=f"default and tight ngspice were off ({tc.worst} {tc.worst_error:.1e}){ladder}")
-    spread = compare.compare(tt, tg, probes, skip_t0(c), c, times=gs.time)
+    spread = compare.compare(tt, tg, probes, skip_t0(c, gs), c, times=gs.time)
     if spread.worst_error > compare.TOLERANCE / 2:
         return Verdict("undecided", "ngspice has not converged", worst=ttc.worst,
                        error=ttc.worst_error, reference="tighter", default_cmp=dc,

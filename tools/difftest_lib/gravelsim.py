@@ -22,6 +22,7 @@ class GsResult:
     time: np.ndarray | None = None
     signals: dict[str, np.ndarray] = field(default_factory=dict)
     seconds: float = 0.0
+    stderr: str = ""
 
 
 def first_message(stderr: str) -> str:
@@ -77,4 +78,4 @@ def run(netlist_text: str, binary: str, workdir: str, timeout: float = 60.0) -> 
     if data.shape[0] < 1 or data.shape[1] != len(header) or header[0] != "time":
         return GsResult("crash", f"exit 0 with a malformed CSV (shape {data.shape})")
     sig = {h.lower(): data[:, k] for k, h in enumerate(header) if k > 0}
-    return GsResult("ok", msg, data[:, 0], sig, seconds)
+    return GsResult("ok", msg, data[:, 0], sig, seconds, p.stderr)

@@ -41,6 +41,10 @@ TIGHTER_TMAX_DIVISOR = 250
 _BAD = re.compile(r"error|aborted|singular|timestep too small", re.I)
 
 
+ABSURD_VOLTAGE = 1e12
+ABSURD_CURRENT = 1e9
+
+
 @dataclass
 class NgResult:
     ok: bool
@@ -98,6 +102,18 @@ def run(c: Circuit, workdir: str, options: dict | None = None, tmax_divisor: flo
         return NgResult(False, f"table of shape {data.shape} for {len(probes)} probes")
     if not np.isfinite(data).all():
         return NgResult(False, "non-finite values in the table")
+    # The generators' sources stay within tens of volts and amperes; a table
+    # with 1e12 V or 1e9 A in it is ngspice's own artifact (its 1e10 S .ic
+    # hold on a node an inductor shorts leaves 5e9 A in the inductor, then
+    # -1e17 V), not a reference that could decide anything.
+    # Where t = 0 is not compared (UIC, .ic: the hold's current shows there
+    # alone), it is not judged either.
+    judged = data[data[:, 0] > 0] if (c.uic or c.node_ics) else data
+    for k, pr in enumerate(probes):
+        limit = ABSURD_VOLTAGE if pr.startswith("v(") else ABSURD_CURRENT
+        peak = float(np.max(np.abs(judged[:, k + 1]))) if judged.size else 0.0
+        if peak > limit:
+            return NgResult(False, f"absurd solution: |{pr}| reaches {peak:.3g}")
     t = data[:, 0]
     # wrdata can repeat a time point at a breakpoint; interpolation needs
     # increasing times, and the later value is the one after the corner.

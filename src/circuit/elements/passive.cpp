@@ -37,15 +37,12 @@ public:
     const char* kind() const override { return kind_; }
     void stamp(Stamper& s) const override { s.capacitance(a_, b_, c_); }
     void describe_topology(TopologyGraph& g) const override { g.capacitive(a_, b_, *this); }
-    void apply_initial_condition(std::span<double> x0) const override {
+    void add_initial_charge(std::span<const double> x0, std::span<double> charge) const override {
         if (!ic_) return;
-        // IC= fixes v(a) - v(b); the grounded side (or b as already set) is the reference.
-        if (a_ != ground) {
-            double vb = b_ == ground ? 0.0 : x0[static_cast<std::size_t>(b_)];
-            x0[static_cast<std::size_t>(a_)] = vb + *ic_;
-        } else if (b_ != ground) {
-            x0[static_cast<std::size_t>(b_)] = -*ic_;
-        }
+        auto at = [&](Unknown u) { return u == ground ? 0.0 : x0[static_cast<std::size_t>(u)]; };
+        const double dq = c_ * (*ic_ - (at(a_) - at(b_)));
+        if (a_ != ground) charge[static_cast<std::size_t>(a_)] += dq;
+        if (b_ != ground) charge[static_cast<std::size_t>(b_)] -= dq;
     }
     std::optional<double> current(const SolutionView& s, const SourceContext&) const override {
         return c_ * (s.rate(a_) - s.rate(b_));
@@ -73,8 +70,9 @@ public:
         s.add_c(k_, k_, -l_);
     }
     void describe_topology(TopologyGraph& g) const override { g.inductive(a_, b_, *this); }
-    void apply_initial_condition(std::span<double> x0) const override {
-        if (ic_) x0[static_cast<std::size_t>(k_)] = *ic_;
+    // The branch row's C entry is -L: its flux row is -L i.
+    void add_initial_charge(std::span<const double> x0, std::span<double> charge) const override {
+        if (ic_) charge[static_cast<std::size_t>(k_)] -= l_ * (*ic_ - x0[static_cast<std::size_t>(k_)]);
     }
     std::optional<double> current(const SolutionView& s, const SourceContext&) const override { return s.value(k_); }
     std::optional<LinearSignal> linear_current() const override { return LinearSignal{{{k_, 1.0}}}; }
