@@ -105,8 +105,12 @@ public:
     // after every element exists.
     virtual void resolve(const Circuit& /*circuit*/, Diagnostics& /*diags*/) {}
 
-    // Initial values of the element's own unknowns under UIC (IC=...).
-    virtual void apply_initial_condition(std::span<double> /*x0*/) const {}
+    // Under UIC, an element with IC= starts its own state there, whatever
+    // its nodes' voltages (as in ngspice, where two capacitors in parallel
+    // with different IC= share their charge at once): it adds to `charge`
+    // (the rows of C x) the difference between its IC= and what its C stamp
+    // gives for the starting unknowns x0.
+    virtual void add_initial_charge(std::span<const double> /*x0*/, std::span<double> /*charge*/) const {}
 
     // Current through the element in SPICE's direction (into the first
     // terminal, through the element, out of the second); nullopt if the
