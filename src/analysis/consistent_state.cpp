@@ -173,6 +173,38 @@ void ConsistentState::correct(std::span<const double> rhs, std::span<double> val
         for (const auto& [j, vj] : v_[q]) values[static_cast<std::size_t>(j)] += vj * c[static_cast<Eigen::Index>(q)];
 }
 
+std::vector<std::vector<std::pair<int, double>>> ConsistentState::influence(std::size_t max_entries) const {
+    const std::size_t n = form_.size();
+    const std::size_t k = w_.size();
+    if (k == 0 || k * n > max_entries) return {};
+    // X = M^{-1} W^T G, column by column of W^T G.
+    const LinearDae& dae = form_.dae();
+    Eigen::MatrixXd wg = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n));
+    const auto& starts = dae.row_starts();
+    const auto& columns = dae.row_columns();
+    const auto& g = dae.row_g();
+    for (std::size_t l = 0; l < k; ++l)
+        for (const auto& [i, wi] : w_[l])
+            for (int s = starts[static_cast<std::size_t>(i)]; s < starts[static_cast<std::size_t>(i) + 1]; ++s)
+                wg(static_cast<Eigen::Index>(l), columns[static_cast<std::size_t>(s)]) += wi * g[static_cast<std::size_t>(s)];
+    Eigen::MatrixXd x = factorised_->m.solve(wg);
+    // Pi_ij = delta_ij - sum_q V_q[i] X_qj, for the rows i that V touches.
+    std::vector<std::vector<std::pair<int, double>>> out(n);
+    std::vector<std::pair<int, std::vector<std::pair<int, double>>>> rows;  // i -> (q, V_q[i])
+    std::vector<std::vector<std::pair<int, double>>> by_row(n);
+    for (std::size_t q = 0; q < v_.size(); ++q)
+        for (const auto& [i, vi] : v_[q]) by_row[static_cast<std::size_t>(i)].emplace_back(static_cast<int>(q), vi);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (by_row[i].empty()) continue;
+        for (std::size_t j = 0; j < n; ++j) {
+            double pi = i == j ? 1.0 : 0.0;
+            for (const auto& [q, vi] : by_row[i]) pi -= vi * x(q, static_cast<Eigen::Index>(j));
+            if (i != j && std::abs(pi) > 1e-14) out[j].emplace_back(static_cast<int>(i), std::abs(pi));
+        }
+    }
+    return out;
+}
+
 void ConsistentState::project(double t, const DelayedSignals* history, std::span<double> z) {
     if (w_.empty()) return;
     sources_.evaluate(t, history, 0, f_);

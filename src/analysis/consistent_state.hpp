@@ -38,6 +38,11 @@ public:
     ConsistentState(const ConsistentState&) = delete;
     ConsistentState& operator=(const ConsistentState&) = delete;
 
+    // The output projection as a linear map of the unknowns, x <- Pi x + (sources):
+    // Pi = I - V M^{-1} W^T G. For each unknown j, the other unknowns i with
+    // Pi_ij != 0 and |Pi_ij|; empty if there is nothing to project or Pi
+    // would have more than max_entries entries.
+    [[nodiscard]] std::vector<std::vector<std::pair<int, double>>> influence(std::size_t max_entries) const;
     // Nothing to project: every unknown has a derivative, C is regular.
     [[nodiscard]] bool trivial() const { return w_.empty(); }
     void project(double t, const DelayedSignals* history, std::span<double> z);

@@ -42,6 +42,10 @@ constexpr double ida_rtol_per_reltol = 1e-4;
 // alone, comes within 2e-5 of a tight ngspice run.
 constexpr double peak_tolerance = 1000.0;
 
+// The influence of the states on the algebraic unknowns is kept for
+// networks where it has at most this many entries (a dense k x n map).
+constexpr std::size_t max_influence_entries = 2'000'000;
+
 // Dense LU beats KLU's bookkeeping on tiny systems; above this, sparsity wins.
 constexpr std::size_t dense_size_limit = 60;
 
@@ -63,6 +67,11 @@ struct CallbackState {
     // come from weights_callback.
     double rtol = 0;
     std::vector<double> atol;
+    // For each state j, the algebraic unknowns i the output projection
+    // derives from it and |dx_i/dx_j|: j's error weight is at least that
+    // times i's, so every algebraic unknown is as accurate as its own
+    // tolerance asks even where it is a small difference of states.
+    std::vector<std::vector<std::pair<int, double>>> influence;
 };
 
 // Callbacks are no-throw trampolines: an exception is kept and reported as an
@@ -112,6 +121,9 @@ int weights_callback(N_Vector y, N_Vector ewt, void* user) noexcept {
         if (!(tolerance > 0.0)) return -1;
         weights[i] = 1.0 / tolerance;
     }
+    for (std::size_t j = 0; j < state->influence.size(); ++j)
+        for (const auto& [i, gain] : state->influence[j])
+            weights[j] = std::max(weights[j], gain * weights[static_cast<std::size_t>(i)]);
     return 0;
 }
 
@@ -212,6 +224,7 @@ public:
         check(IDAInit(mem, residual_callback, 0.0, y_.get(), yp_.get()), "IDAInit");
         check(IDASetUserData(mem, &state_), "IDASetUserData");
         rtol_ = spec_.options.reltol * ida_rtol_per_reltol;
+        state_.influence = consistent_.influence(max_influence_entries);
         set_tolerances();
         check(IDAWFtolerances(mem, weights_callback), "IDAWFtolerances");
         auto linear = make_linear_solver(dae_, spec_.options.solver, y_, ctx_, state_);

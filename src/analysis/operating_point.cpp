@@ -103,34 +103,23 @@ std::vector<std::string> fixers_of(const FixedVoltages& graph, Unknown node, con
 
 }  // namespace
 
-std::vector<NodeInitialCondition> holds_to_apply(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
-                                                 std::vector<std::string>& warnings) {
-    if (held.empty()) return held;
-    FixedVoltages graph;
-    for (const auto& e : system.circuit().elements()) e->describe_topology(graph);
-    std::vector<NodeInitialCondition> kept;
-    for (const auto& ic : held) {
-        std::vector<std::string> fixers = fixers_of(graph, ic.node, kept, false);
-        if (fixers.empty()) {
-            kept.push_back(ic);
-            continue;
-        }
-        std::string list;
-        for (std::size_t k = 0; k < fixers.size(); ++k) list += (k ? ", " : "") + fixers[k];
-        warnings.push_back(fmt::format(".ic {}={:g} is not applied: {} already fix{} that node's voltage, which the "
-                                       "operating point keeps",
-                                       system.circuit().unknown_name(ic.node), ic.value, list,
-                                       fixers.size() == 1 ? "es" : ""));
-    }
-    return kept;
-}
+namespace {
 
-std::vector<double> solve_operating_point(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
-                                          double t) {
+// G (plus the DC stamps) with one extra row and column per hold: the
+// current that holds the node, and the hold's equation v = value - eps j
+// (eps = 0: a hard hold; eps > 0: a Norton source of conductance 1/eps).
+struct OperatingPointSolve {
+    Eigen::SparseMatrix<double> a;
+    std::vector<double> x;
+    bool ok = false;
+};
+
+OperatingPointSolve solve_with_holds(const MnaSystem& system, const std::vector<NodeInitialCondition>& held, double t,
+                                     double eps) {
     const auto n = static_cast<Eigen::Index>(system.size());
     const auto m = static_cast<Eigen::Index>(held.size());
     std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(system.nonzeros() + 2 * held.size());
+    triplets.reserve(system.nonzeros() + 3 * held.size());
     const auto& starts = system.column_starts();
     const auto& rows = system.row_indices();
     const auto& g = system.g_values();
@@ -142,16 +131,17 @@ std::vector<double> solve_operating_point(const MnaSystem& system, const std::ve
     }
     Stamper dc_extra;
     for (const auto& e : system.circuit().elements()) e->stamp_dc_extra(dc_extra);
-    for (const auto& m : dc_extra.g_entries()) triplets.emplace_back(m.row, m.col, m.value);
-    // Each held node gets an extra unknown: the current that holds it.
+    for (const auto& entry : dc_extra.g_entries()) triplets.emplace_back(entry.row, entry.col, entry.value);
     for (Eigen::Index k = 0; k < m; ++k) {
         Unknown node = held[static_cast<std::size_t>(k)].node;
         triplets.emplace_back(node, n + k, 1.0);
         triplets.emplace_back(n + k, node, 1.0);
+        if (eps > 0) triplets.emplace_back(n + k, n + k, eps);
     }
-    Eigen::SparseMatrix<double> a(n + m, n + m);
-    a.setFromTriplets(triplets.begin(), triplets.end());
-    a.makeCompressed();
+    OperatingPointSolve out;
+    out.a.resize(n + m, n + m);
+    out.a.setFromTriplets(triplets.begin(), triplets.end());
+    out.a.makeCompressed();
 
     std::vector<double> b_all(static_cast<std::size_t>(n + m), 0.0);
     system.sources(SourceContext{t, nullptr, true}, std::span<double>(b_all.data(), static_cast<std::size_t>(n)));
@@ -159,35 +149,78 @@ std::vector<double> solve_operating_point(const MnaSystem& system, const std::ve
     Eigen::Map<Eigen::VectorXd> b(b_all.data(), n + m);
 
     Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-    lu.compute(a);
-    Eigen::VectorXd x;
-    bool ok = lu.info() == Eigen::Success;
-    if (ok) {
-        x = lu.solve(b);
-        ok = lu.info() == Eigen::Success && x.allFinite();
+    lu.compute(out.a);
+    out.ok = lu.info() == Eigen::Success;
+    if (out.ok) {
+        Eigen::VectorXd x = lu.solve(b);
+        out.ok = lu.info() == Eigen::Success && x.allFinite();
+        if (out.ok) out.x.assign(x.data(), x.data() + n);
     }
-    if (!ok && m > 0) {
-        // A hold on a node the network already fixes is the usual cause: say which.
+    return out;
+}
+
+std::string joined_list(const std::vector<std::string>& items) {
+    std::string list;
+    for (std::size_t k = 0; k < items.size(); ++k) list += (k ? ", " : "") + items[k];
+    return list;
+}
+
+// The holds' limit of infinite conductance, which ngspice approximates by
+// 1e10 S, at a cost: that hold's rounding reaches the finite currents (4e-4
+// of them in tests). A hold resistance of 1e-5 of the network's smallest
+// resistance, extrapolated to zero from it and its double (the error is
+// linear in it), gives the limit to rounding of the network itself.
+constexpr double hold_resistance_fraction = 1e-5;
+
+}  // namespace
+
+std::vector<double> solve_operating_point(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
+                                          double t) {
+    HeldOperatingPoint op = solve_held_operating_point(system, held, t);
+    return std::move(op.x);
+}
+
+HeldOperatingPoint solve_held_operating_point(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
+                                              double t) {
+    OperatingPointSolve hard = solve_with_holds(system, held, t, 0.0);
+    if (hard.ok) return {std::move(hard.x), false, {}};
+    if (!held.empty()) {
         FixedVoltages graph;
         for (const auto& e : system.circuit().elements()) e->describe_topology(graph);
+        std::vector<std::string> warnings;
         for (const auto& ic : held) {
-            std::vector<std::string> fixers = fixers_of(graph, ic.node, held, true);
-            if (fixers.empty()) continue;
-            std::string list;
-            for (std::size_t k = 0; k < fixers.size(); ++k) list += (k ? ", " : "") + fixers[k];
             const std::string& label = system.circuit().unknown_name(ic.node);
+            std::vector<std::string> by_sources = fixers_of(graph, ic.node, held, false);
+            if (!by_sources.empty()) {
+                warnings.push_back(fmt::format(
+                    ".ic {}={:g} conflicts with {}, which fix{} that node at DC: as with ngspice's holds (1e10 S "
+                    "Norton sources) the sources win and conflicting holds meet halfway; the row at t = 0 is the "
+                    "state just after the holds are released",
+                    label, ic.value, joined_list(by_sources), by_sources.size() == 1 ? "es" : ""));
+                continue;
+            }
+            std::vector<std::string> through_inductors = fixers_of(graph, ic.node, held, true);
+            if (through_inductors.empty()) continue;
             throw SimulationError(fmt::format(
                 "the DC operating point is singular: .ic {}={:g} holds a node whose voltage the network already fixes "
                 "at DC (through {}; an inductor is a short there); remove that .ic value, or use '.tran ... uic' to "
-                "start from it instead",
-                label, ic.value, list));
+                "start from it instead (ngspice's 1e10 S hold would drive its current on through the inductor)",
+                label, ic.value, joined_list(through_inductors)));
+        }
+        if (!warnings.empty()) {
+            double largest = 0.0;
+            for (double g : system.g_values()) largest = std::max(largest, std::abs(g));
+            const double eps = hold_resistance_fraction / std::max(largest, 1e-300);
+            OperatingPointSolve soft = solve_with_holds(system, held, t, eps);
+            OperatingPointSolve softer = solve_with_holds(system, held, t, 2 * eps);
+            if (soft.ok && softer.ok) {
+                for (std::size_t i = 0; i < soft.x.size(); ++i) soft.x[i] = 2 * soft.x[i] - softer.x[i];
+                return {std::move(soft.x), true, std::move(warnings)};
+            }
         }
     }
-    if (!ok) {
-        throw SimulationError(fmt::format("the DC operating point is singular; the network does not determine {}",
-                                          singular_culprits(a, system.circuit())));
-    }
-    return std::vector<double>(x.data(), x.data() + n);
+    throw SimulationError(fmt::format("the DC operating point is singular; the network does not determine {}",
+                                      singular_culprits(hard.a, system.circuit())));
 }
 
 }  // namespace gravelsim

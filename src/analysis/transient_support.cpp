@@ -12,8 +12,10 @@ namespace gravelsim {
 TransientStart initial_state(const MnaSystem& system, const AnalysisSpec& spec) {
     TransientStart start;
     if (!spec.tran->uic) {
-        std::vector<NodeInitialCondition> holds = holds_to_apply(system, spec.initial_conditions, start.warnings);
-        start.x = solve_operating_point(system, holds, 0.0);
+        HeldOperatingPoint op = solve_held_operating_point(system, spec.initial_conditions, 0.0);
+        start.x = std::move(op.x);
+        start.warnings = std::move(op.warnings);
+        start.holds_compromised = op.compromised;
         return start;
     }
     start.x.assign(system.size(), 0.0);
@@ -32,7 +34,8 @@ TransientStart initial_state(const MnaSystem& system, const AnalysisSpec& spec) 
 }
 
 std::vector<double> operating_point_row(const AnalysisSpec& spec, const TransientStart& start) {
-    if (spec.tran->uic) return {};
+    // A compromised hold's currents are its 1e10 S artifact: show the released start instead.
+    if (spec.tran->uic || start.holds_compromised) return {};
     return start.x;
 }
 

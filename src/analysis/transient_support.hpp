@@ -20,6 +20,7 @@ struct TransientStart {
     std::vector<double> x;
     std::vector<double> charges;
     std::vector<std::string> warnings;
+    bool holds_compromised = false;  // the row at t = 0 is then the released start
 };
 TransientStart initial_state(const MnaSystem& system, const AnalysisSpec& spec);
 

@@ -92,11 +92,10 @@ std::string node_name(const Circuit& circuit, Unknown u) {
 
 void write_operating_point(const MnaSystem& system, CsvWriter& writer, const RunReport& report) {
     const Circuit& circuit = system.circuit();
-    std::vector<std::string> warnings;
-    std::vector<NodeInitialCondition> holds = holds_to_apply(system, circuit.analysis.initial_conditions, warnings);
+    HeldOperatingPoint op = solve_held_operating_point(system, circuit.analysis.initial_conditions, 0.0);
     if (report.messages != nullptr)
-        for (const auto& w : warnings) std::fputs(fmt::format("gravelsim: warning: {}\n", w).c_str(), report.messages);
-    std::vector<double> x = solve_operating_point(system, holds, 0.0);
+        for (const auto& w : op.warnings) std::fputs(fmt::format("gravelsim: warning: {}\n", w).c_str(), report.messages);
+    std::vector<double> x = std::move(op.x);
     writer.write_header({"quantity", "value"});
     SolutionView view{0.0, x, {}, {}};
     SourceContext ctx{0.0, nullptr};

@@ -236,3 +236,52 @@ spring k2 joint 0 k=6000 x0=-0.01
 
 }  // namespace
 }  // namespace gravelsim
+
+namespace gravelsim {
+namespace {
+
+TEST(ConflictingHolds, TwoHoldsAcrossASource_MeetHalfwayAsNgspicesHoldsDo) {
+    // V1 fixes v(1) - v(2) = 0.1; the holds ask for -1. As with ngspice's
+    // equal 1e10 S holds, each gives way by half: v(1) = 0.15 at the
+    // operating point, so L1 (a short there) starts at 0.15 V / 600 ohm.
+    // Released, node 2 carries nothing (i(v1) = 0) and
+    // i(L1) = i0 e^{-t (R1 + R2) / L}, v(1) = -R1 i(L1).
+    Table table = simulate(R"(conflicting holds
+V1 1 2 DC 0.1
+R1 1 0 1000.0
+R2 1 3 600.0
+L1 3 0 2.0
+.ic v(1)=-0.4 v(2)=0.6
+.tran 0.4m 6m
+.print tran v(1) v(2) i(l1) i(v1)
+.end
+)");
+    const double i0 = 0.15 / 600.0, rate = 1600.0 / 2.0;
+    const auto time = table.values("time");
+    const auto il = table.values("i(l1)"), v1 = table.values("v(1)"), v2 = table.values("v(2)"), iv = table.values("i(v1)");
+    for (std::size_t k = 0; k < time.size(); ++k) {
+        const double i = i0 * std::exp(-rate * time[k]);
+        EXPECT_NEAR(il[k], i, 1e-6 * i0) << "t = " << time[k];
+        EXPECT_NEAR(v1[k], -1000.0 * i, 1e-6 * 1000.0 * i0) << "t = " << time[k];
+        EXPECT_NEAR(v2[k], v1[k] - 0.1, 1e-12) << "t = " << time[k];
+        EXPECT_NEAR(iv[k], 0.0, 1e-12) << "t = " << time[k];
+    }
+}
+
+TEST(ConflictingHolds, HoldOnASourcesNode_YieldsToTheSource) {
+    Table table = simulate(R"(hold on a source's node
+V1 1 0 DC 1
+R1 1 2 1k
+C1 2 0 1u
+.ic v(1)=2
+.tran 10u 2m
+.print tran v(1) v(2) i(v1)
+.end
+)");
+    for (double v : table.values("v(1)")) EXPECT_EQ(v, 1.0);
+    for (double v : table.values("v(2)")) EXPECT_NEAR(v, 1.0, 1e-12);
+    for (double i : table.values("i(v1)")) EXPECT_NEAR(i, 0.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace gravelsim

@@ -218,6 +218,31 @@ TEST_F(CliTest, SingularOperatingPoint_ExitsOneNamingTheUnknown) {
     EXPECT_TRUE(stray_files().empty());
 }
 
+TEST_F(CliTest, HoldOnANodeAnInductorShorts_ExitsOneNamingTheHoldAndTheInductor) {
+    auto netlist = write("held_short.cir", "hold across an inductor\nL1 1 0 20\nR1 1 2 1k\nC1 2 0 1u\n"
+                                           ".ic v(1)=0.5\n.tran 1m 10m\n.end\n");
+    const fs::path csv = dir_ / "out.csv";
+    Outcome o = run({"run", netlist.string(), "-o", csv.string()});
+    EXPECT_EQ(o.exit_code, 1) << o.err;
+    EXPECT_NE(o.err.find(".ic v(1)=0.5 holds a node whose voltage the network already fixes at DC (through inductor "
+                         "'l1'; an inductor is a short there)"),
+              std::string::npos)
+        << o.err;
+    EXPECT_FALSE(fs::exists(csv));
+}
+
+TEST_F(CliTest, HoldOnASourcesNode_WarnsAndRuns) {
+    auto netlist = write("held_source.cir", "hold on a source\nV1 1 0 DC 1\nR1 1 2 1k\nC1 2 0 1u\n"
+                                            ".ic v(1)=2\n.tran 10u 1m\n.end\n");
+    const fs::path csv = dir_ / "out.csv";
+    Outcome o = run({"run", netlist.string(), "-o", csv.string()});
+    EXPECT_EQ(o.exit_code, 0) << o.err;
+    EXPECT_NE(o.err.find("gravelsim: warning: .ic v(1)=2 conflicts with voltage source 'v1', which fixes that node at DC: as with ngspice's holds"),
+              std::string::npos)
+        << o.err;
+    EXPECT_TRUE(fs::exists(csv));
+}
+
 TEST_F(CliTest, Check_PrintsOkAndRunsNothing) {
     // The step-starved netlist would fail if it ran; check must not run it.
     auto netlist = write("starved.cir", step_starved_netlist);

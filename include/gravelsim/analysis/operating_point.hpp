@@ -15,14 +15,19 @@ namespace gravelsim {
 std::vector<double> solve_operating_point(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
                                           double t);
 
-// The .ic holds an operating point can honour. A hold on a node that
-// voltage sources (V, E, H, delay lines) already fix at DC, to ground or to
-// a node held before it, yields to them, as the hold does in ngspice once
-// the transient starts; `warnings` names the sources. A hold on a node that
-// an inductor shorts to such a node is kept, and the operating point then
-// fails naming it: ngspice's hold there pushes its 1e10 S current on
-// through the inductor, an artifact rather than an answer.
-std::vector<NodeInitialCondition> holds_to_apply(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
-                                                 std::vector<std::string>& warnings);
+// The operating point with .ic holds. Where the holds contradict the
+// network (a hold on a node that voltage sources fix, two holds that a
+// source between them cannot both satisfy), the holds become what they are
+// in ngspice, Norton sources of 1e10 S: the sources win, conflicting holds
+// meet halfway, and `compromised` is set with a warning per hold. A hold on
+// a node that an inductor shorts to a fixed voltage is refused (ngspice's
+// hold current would flow on through the inductor).
+struct HeldOperatingPoint {
+    std::vector<double> x;
+    bool compromised = false;
+    std::vector<std::string> warnings;
+};
+HeldOperatingPoint solve_held_operating_point(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
+                                              double t);
 
 }  // namespace gravelsim
