@@ -1,6 +1,7 @@
 #include "consistent_state.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -203,6 +204,23 @@ std::vector<std::vector<std::pair<int, double>>> ConsistentState::influence(std:
         }
     }
     return out;
+}
+
+bool ConsistentState::second_rates(double t, const DelayedSignals* history, std::span<const double> zdot,
+                                   std::span<double> zddot) {
+    try {
+        sources_.evaluate(t, history, 1, f_);
+        std::vector<double> r(zdot.size());
+        residual_of(form_.dae(), f_, zdot, r);
+        factorised_->rates->solve(r, zddot);
+        if (!w_.empty()) {
+            sources_.evaluate(t, history, 2, f_);
+            correct(f_, zddot);
+        }
+        return true;
+    } catch (const std::domain_error&) {
+        return false;
+    }
 }
 
 void ConsistentState::project(double t, const DelayedSignals* history, std::span<double> z) {

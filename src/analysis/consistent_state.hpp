@@ -53,6 +53,10 @@ public:
     // Returns the rows of C x (charges, fluxes) that jumped.
     std::vector<int> restart(double t, const DelayedSignals* history, std::span<double> z, std::span<double> zdot,
                              std::span<const double> charges = {});
+    // z'' of a consistent z': C z'' = f' - G z', its V-part from W^T G z'' =
+    // W^T f''. False where a source cannot be differentiated that often (a
+    // delay line's output twice).
+    bool second_rates(double t, const DelayedSignals* history, std::span<const double> zdot, std::span<double> zddot);
 
 private:
     struct Factorised;

@@ -255,9 +255,7 @@ public:
                   "IDAQuadSStolerances");
             check(IDASetQuadErrCon(mem, SUNTRUE), "IDASetQuadErrCon");
         }
-        // IDA's own first guess is a fraction of the whole span, far too long
-        // for a network starting from rest under tight tolerances.
-        check(IDASetInitStep(mem, initial_step()), "IDASetInitStep");
+        check(IDASetInitStep(mem, initial_step(0.0)), "IDASetInitStep");
 
         throw_if_stopped(stop, 0.0);
         while (next_row_ < grid_.size() && grid_[next_row_] <= 0.0) emit_current(sink, 0.0);
@@ -296,6 +294,7 @@ public:
                 restart(reached);
                 record_history(reached, y_.data(), yp_.data());
                 check(IDAReInit(mem, reached, y_.get(), yp_.get()), "IDAReInit");
+                check(IDASetInitStep(mem, initial_step(reached)), "IDASetInitStep");
                 if (quadratures_ > 0) {
                     double tq = 0.0;
                     check(IDAGetQuad(mem, &tq, q_.get()), "IDAGetQuad");
@@ -390,10 +389,31 @@ private:
         return any_tested && any_untested;
     }
 
-    double initial_step() const {
+    // The first step after a (re)start at t: where backward Euler's local
+    // error, h^2/2 |z''|, meets the tolerance (weighted as the error test
+    // weighs it), so that a fast transient the start excites (a 1 ns RL under
+    // a 0.1 ms grid) is not entered with a step 10^5 times too long, which
+    // ten halvings cannot repair. IDA's own first guess is a fraction of the
+    // whole span; 1e-4 tstep remains the longest first step.
+    double initial_step(double t) {
         double h = 1e-4 * tran_.tstep;
         if (tran_.tmax) h = std::min(h, *tran_.tmax);
-        return h;
+        std::vector<double> zddot(n_);
+        if (!consistent_.second_rates(t, &history_, yp_.data(), zddot)) return h;
+        sundials::Vector ewt(n_, ctx_);
+        if (weights_callback(y_.get(), ewt.get(), &state_) != 0) return h;
+        auto w = ewt.data();
+        double sum = 0.0;
+        std::size_t counted = 0;
+        for (std::size_t i = 0; i < n_; ++i) {
+            if (id_.data()[i] == 0.0) continue;  // as the error test
+            const double e = zddot[i] * w[i];
+            sum += e * e;
+            ++counted;
+        }
+        if (counted == 0 || !(sum > 0.0) || !std::isfinite(sum)) return h;
+        const double norm = std::sqrt(sum / static_cast<double>(counted));
+        return std::min(h, 0.5 * std::sqrt(2.0 / norm));
     }
 
     void set_stop(double t, std::size_t next_break) {
