@@ -275,26 +275,32 @@ void ConsistentState::project_original(double t, const DelayedSignals* history, 
         for (const auto& [j, vj] : o.v()[static_cast<std::size_t>(cols_m[k])]) x[static_cast<std::size_t>(j)] += vj * a[static_cast<Eigen::Index>(k)];
 }
 
-std::vector<int> ConsistentState::restart(double t, const DelayedSignals* history, std::span<double> z,
-                                          std::span<double> zdot, std::span<const double> charges) {
+std::vector<int> ConsistentState::restart(double t, const DelayedSignals* history, std::span<const double> x_before,
+                                          std::span<double> z, std::span<double> zdot, std::span<const double> charges) {
     const std::size_t n0 = form_.original_size();
     const LinearDae& dae0 = system_.dae();
+    // The MNA unknowns first: given charges, an impulse's jump, the
+    // original algebraic equations.
+    std::vector<double> x(form_.size(), 0.0);
+    std::copy(x_before.begin(), x_before.end(), x.begin());
+    std::span<double> mna(x.data(), n0);
     if (!charges.empty()) {
-        // z += u with C u = charges - C z: the charges given, the rest unchanged.
+        // x += u with C u = charges - C x: the charges given, the rest unchanged.
         std::vector<double> missing(charges.begin(), charges.end()), u(n0);
         const auto& starts = dae0.column_starts();
         const auto& rows = dae0.row_indices();
         const auto& c = dae0.c_values();
         for (std::size_t j = 0; j < n0; ++j)
             for (int s = starts[j]; s < starts[j + 1]; ++s)
-                missing[static_cast<std::size_t>(rows[static_cast<std::size_t>(s)])] -= c[static_cast<std::size_t>(s)] * z[j];
+                missing[static_cast<std::size_t>(rows[static_cast<std::size_t>(s)])] -= c[static_cast<std::size_t>(s)] * mna[j];
         factorised_->original_c->solve(missing, u);
-        for (std::size_t j = 0; j < n0; ++j) z[j] += u[j];
+        for (std::size_t j = 0; j < n0; ++j) mna[j] += u[j];
     }
-    std::vector<double> before(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(n0));
-    if (!impulse_response_.empty()) apply_jump(t, history, z.first(n0));
-    project_original(t, history, z.first(n0));
-    std::fill(z.begin() + static_cast<std::ptrdiff_t>(n0), z.end(), 0.0);
+    std::vector<double> before(mna.begin(), mna.end());
+    if (!impulse_response_.empty()) apply_jump(t, history, mna);
+    project_original(t, history, mna);
+    // Then the form's unknowns, made consistent with its own equations.
+    form_.from_original(x, z);
     project(t, history, z);
     // z' from the differential equations C z' = f - G z, then its V-part
     // from the differentiated algebraic ones.
@@ -306,6 +312,7 @@ std::vector<int> ConsistentState::restart(double t, const DelayedSignals* histor
     // A charge or flux (a row of C x) that moved is a jump of a state; the
     // algebraic unknowns, and the common mode of a floating capacitor, move
     // freely and are not reported.
+    form_.to_original(z, x);
     std::vector<int> jumped;
     const auto& starts = dae0.row_starts();
     const auto& columns = dae0.row_columns();
@@ -315,8 +322,8 @@ std::vector<int> ConsistentState::restart(double t, const DelayedSignals* histor
         for (int k = starts[i]; k < starts[i + 1]; ++k) {
             const auto j = static_cast<std::size_t>(columns[static_cast<std::size_t>(k)]);
             const double ck = c[static_cast<std::size_t>(k)];
-            change += ck * (z[j] - before[j]);
-            scale += std::abs(ck) * (std::abs(z[j]) + std::abs(before[j]));
+            change += ck * (x[j] - before[j]);
+            scale += std::abs(ck) * (std::abs(x[j]) + std::abs(before[j]));
         }
         if (std::abs(change) > 1e-9 * scale) jumped.push_back(static_cast<int>(i));
     }

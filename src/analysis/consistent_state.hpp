@@ -47,12 +47,11 @@ public:
     [[nodiscard]] bool trivial() const { return w_.empty(); }
     void project(double t, const DelayedSignals* history, std::span<double> z);
     void project_rates(double t, const DelayedSignals* history, std::span<double> zdot);
-    // z holds the state before t on its first original_size() entries (the
-    // rest is ignored); on return z and zdot are consistent at t. With
-    // `charges` (the rows of C x, under UIC) the state first takes them on.
-    // Returns the rows of C x (charges, fluxes) that jumped.
-    std::vector<int> restart(double t, const DelayedSignals* history, std::span<double> z, std::span<double> zdot,
-                             std::span<const double> charges = {});
+    // From the MNA unknowns before t, the form's z and z' consistent at t.
+    // With `charges` (the rows of C x, under UIC) the state first takes
+    // them on. Returns the rows of C x (charges, fluxes) that jumped.
+    std::vector<int> restart(double t, const DelayedSignals* history, std::span<const double> x_before,
+                             std::span<double> z, std::span<double> zdot, std::span<const double> charges = {});
     // z'' of a consistent z': C z'' = f' - G z', its V-part from W^T G z'' =
     // W^T f''. False where a source cannot be differentiated that often (a
     // delay line's output twice).

@@ -55,7 +55,7 @@ struct CallbackState {
     SourceTerms& sources;
     const SignalHistory* history;
     const Circuit& circuit;
-    OriginalRates& rates;
+    OriginalView& original;
     std::size_t n0;
     std::string failure;      // message of an exception caught in a callback
     std::string ida_message;  // the last message IDA's error handler produced
@@ -98,7 +98,7 @@ int quadrature_callback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector q, void
         const auto n = state->dae.size();
         std::span<const double> z(N_VGetArrayPointer(y), n);
         const auto& integrands = state->circuit.integrands;
-        SolutionView view{t, z.first(state->n0), state->rates.of(z, {N_VGetArrayPointer(yp), n}), {}};
+        SolutionView view{t, state->original.values(z), state->original.rates(z, {N_VGetArrayPointer(yp), n}), {}};
         SourceContext ctx{t, state->history};
         double* out = N_VGetArrayPointer(q);
         for (std::size_t i = 0; i < integrands.size(); ++i) out[i] = integrands[i]->value(view, ctx);
@@ -200,7 +200,7 @@ public:
           n0_(form.original_size()), quadratures_(sys.circuit().integrands.size()), y_(n_, ctx_), yp_(n_, ctx_),
           out_(n_, ctx_), out_rate_(n_, ctx_), id_(n_, ctx_),
           q_(std::max<std::size_t>(quadratures_, 1), ctx_), q_out_(std::max<std::size_t>(quadratures_, 1), ctx_),
-          ida_(ctx_), sources_(sys, form), rates_(form), state_{dae_, sources_, &history_, sys.circuit(), rates_, n0_,
+          ida_(ctx_), sources_(sys, form), original_(form), state_{dae_, sources_, &history_, sys.circuit(), original_, n0_,
                                                               {}, {}, {}, {}, 0.0, {}},
           consistent_(sys, form) {
         for (const auto& e : sys.circuit().elements()) {
@@ -213,10 +213,9 @@ public:
         grid_ = output_grid(tran_);
         breakpoints_ = sys_.breakpoints(0.0, tran_.tstop);
         held_row_ = operating_point_row(spec_, start);
-        std::copy(x0.begin(), x0.end(), y_.data().begin());
         // Delayed sources read the initial state while it is made consistent.
-        record_history(0.0, y_.data(), yp_.data());
-        restart(0.0, start.charges);
+        if (!history_.empty()) history_.record(0.0, x0, std::vector<double>(n0_, 0.0));
+        restart(0.0, x0, start.charges);
         record_history(0.0, y_.data(), yp_.data());
 
         void* mem = ida_.get();
@@ -291,7 +290,7 @@ public:
             if (flag == IDA_TSTOP_RETURN && next_row_ < grid_.size()) {
                 // A source corner: restart at low order so the kink is not smeared.
                 accumulate_stats();
-                restart(reached);
+                restart(reached, original_.values(y_.data()));
                 record_history(reached, y_.data(), yp_.data());
                 check(IDAReInit(mem, reached, y_.get(), yp_.get()), "IDAReInit");
                 check(IDASetInitStep(mem, initial_step(reached)), "IDASetInitStep");
@@ -423,12 +422,13 @@ private:
 
     void record_history(double t, std::span<const double> y, std::span<const double> yp) {
         if (history_.empty()) return;
-        history_.record(t, y.first(n0_), rates_.of(y, yp));
+        history_.record(t, original_.values(y), original_.rates(y, yp));
     }
 
     // The state just after t, consistent with the network and the sources there.
-    void restart(double t, std::span<const double> charges = {}) {
-        std::vector<int> jumped = consistent_.restart(t, &history_, y_.data(), yp_.data(), charges);
+    void restart(double t, std::span<const double> x_before, std::span<const double> charges = {}) {
+        std::vector<double> before(x_before.begin(), x_before.end());  // x_before may view y_
+        std::vector<int> jumped = consistent_.restart(t, &history_, before, y_.data(), yp_.data(), charges);
         if (jumped.empty()) return;
         if (jump_count_++ == 0) stats_.warnings.push_back(jump_warning(sys_.circuit(), t, jumped));
     }
@@ -444,7 +444,7 @@ private:
         }
         std::span<const double> z = y_.data();
         // Every integral starts at zero: displacements are measured from the initial position.
-        SolutionView view{t, z.first(n0_), sink.needs_rates() ? rates_.of(z, yp_.data()) : std::span<const double>{},
+        SolutionView view{t, original_.values(z), sink.needs_rates() ? original_.rates(z, yp_.data()) : std::span<const double>{},
                           std::span<const double>(q_.data().data(), quadratures_)};
         sink.row(view, SourceContext{t, &history_});
         ++next_row_;
@@ -461,14 +461,14 @@ private:
         if (sink.needs_rates()) {
             check(IDAGetDky(ida_.get(), at, 1, out_rate_.get()), "IDAGetDky");
             consistent_.project_rates(sources_at, &history_, out_rate_.data());
-            rates = rates_.of(out_.data(), out_rate_.data());
+            rates = original_.rates(out_.data(), out_rate_.data());
         }
         std::span<const double> integrals;
         if (quadratures_ > 0) {
             check(IDAGetQuadDky(ida_.get(), t, 0, q_out_.get()), "IDAGetQuadDky");
             integrals = std::span<const double>(q_out_.data().data(), quadratures_);
         }
-        SolutionView view{t, std::span<const double>(out_.data()).first(n0_), rates, integrals};
+        SolutionView view{t, original_.values(out_.data()), rates, integrals};
         sink.row(view, SourceContext{t, &history_});
         ++next_row_;
         ++stats_.rows;
@@ -531,7 +531,7 @@ private:
     sundials::IdaMemory ida_;
     SignalHistory history_;
     SourceTerms sources_;
-    OriginalRates rates_;
+    OriginalView original_;
     CallbackState state_;
     ConsistentState consistent_;
     std::vector<double> grid_;

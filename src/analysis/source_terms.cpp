@@ -40,7 +40,7 @@ double SourceTerms::combine(const std::vector<RhsTerm>& terms, double t, const D
 
 void SourceTerms::evaluate(double t, const DelayedSignals* history, int order, std::span<double> out) {
     const std::size_t n0 = system_.size();
-    if (!form_.reduced()) {
+    if (!form_.reduced() && !form_.transformed()) {
         mna(t, history, order, out);
         return;
     }
@@ -53,6 +53,9 @@ void SourceTerms::evaluate(double t, const DelayedSignals* history, int order, s
     std::copy(own.begin(), own.end(), out.begin());
     const auto& derived = form_.derived_rows();
     for (std::size_t q = 0; q < derived.size(); ++q) out[n0 + q] = combine(derived[q], t, history, order);
+    if (!form_.transformed()) return;
+    for (std::size_t i = 0; i < out.size(); ++i)
+        if (const std::vector<RhsTerm>* terms = form_.summed_rhs(i)) out[i] = combine(*terms, t, history, order);
 }
 
 }  // namespace gravelsim

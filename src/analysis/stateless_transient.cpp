@@ -41,12 +41,13 @@ public:
     }
     double value(const Element& owner, double t) const override {
         if (t <= 0.0) return held_.at(&owner);
-        return sense_.at(&owner)->state_value(solved(t, false).z);
+        OriginalView original(form_);
+        return sense_.at(&owner)->state_value(original.values(solved(t, false).z));
     }
     double rate(const Element& owner, double t) const override {
         const Solved& s = solved(t, true);
-        OriginalRates rates(form_);
-        return sense_.at(&owner)->state_value(rates.of(s.z, s.zdot));
+        OriginalView original(form_);
+        return sense_.at(&owner)->state_value(original.rates(s.z, s.zdot));
     }
 
 private:
@@ -104,7 +105,7 @@ class Evaluation {
 public:
     Evaluation(const MnaSystem& system, const TransientForm& form, const AnalysisSpec& spec)
         : system_(system), form_(form), spec_(spec), n0_(form.original_size()), consistent_(system, form),
-          history_(system, form), rates_(form), z_(form.size()), zdot_(form.size()),
+          history_(system, form), original_(form), z_(form.size()), zdot_(form.size()),
           integrals_(system.circuit().integrands.size(), 0.0) {
         for (const auto& q : system.circuit().integrands) integrands_need_rates_ = integrands_need_rates_ || q->needs_rates();
     }
@@ -118,10 +119,9 @@ public:
         const std::vector<double> held_row = operating_point_row(spec_, start);
         const std::vector<double> at_rest(n0_, 0.0);
         history_.hold(x0);
-        std::copy(x0.begin(), x0.end(), z_.begin());
-        std::vector<int> jumped = consistent_.restart(0.0, delayed(), z_, zdot_, start.charges);
+        std::vector<int> jumped = consistent_.restart(0.0, delayed(), x0, z_, zdot_, start.charges);
         if (!jumped.empty()) stats_.warnings.push_back(jump_warning(system_.circuit(), 0.0, jumped));
-        history_.hold(std::span<const double>(z_).first(n0_));
+        history_.hold(original_.values(z_));
         double t_done = 0.0;
         std::size_t next_corner = 0;
         for (double t : grid) {
@@ -138,8 +138,8 @@ public:
             }
             t_done = std::max(t_done, t);
             if (t > 0.0) solve(at_corner(corners, t, tran.tstop) ? just_before(t) : t, sink.needs_rates());
-            SolutionView view{t, std::span<const double>(z_).first(n0_),
-                              sink.needs_rates() ? rates_.of(z_, zdot_) : std::span<const double>{}, integrals_};
+            SolutionView view{t, original_.values(z_),
+                              sink.needs_rates() ? original_.rates(z_, zdot_) : std::span<const double>{}, integrals_};
             if (t <= 0.0 && !held_row.empty()) view = SolutionView{t, held_row, at_rest, integrals_};
             sink.row(view, SourceContext{t, delayed()});
             ++stats_.rows;
@@ -167,8 +167,8 @@ private:
     // Every integrand at t.
     void integrands_at(double t, std::vector<double>& out) {
         solve(t, integrands_need_rates_);
-        SolutionView view{t, std::span<const double>(z_).first(n0_),
-                          integrands_need_rates_ ? rates_.of(z_, zdot_) : std::span<const double>{}, {}};
+        SolutionView view{t, original_.values(z_),
+                          integrands_need_rates_ ? original_.rates(z_, zdot_) : std::span<const double>{}, {}};
         const auto& integrands = system_.circuit().integrands;
         out.resize(integrands.size());
         for (std::size_t i = 0; i < integrands.size(); ++i) out[i] = integrands[i]->value(view, SourceContext{t, delayed()});
@@ -221,7 +221,7 @@ private:
     std::size_t n0_;
     ConsistentState consistent_;
     SolvedHistory history_;
-    OriginalRates rates_;
+    OriginalView original_;
     std::vector<double> z_, zdot_;
     std::vector<double> integrals_;
     bool integrands_need_rates_ = false;

@@ -272,6 +272,153 @@ TransientForm::TransientForm(const MnaSystem& system) : system_(system) {
         }
         current = &final_;
     }
+    make_explicit();
+}
+
+namespace {
+
+// One index per vector, among each vector's entries, with a nonsingular
+// block (full pivoting of the vectors' values, one row per vector).
+std::vector<int> chosen_indices(const std::vector<const SparseVec*>& vectors) {
+    std::vector<int> support;
+    for (const SparseVec* v : vectors)
+        for (const auto& [i, value] : *v) support.push_back(i);
+    std::sort(support.begin(), support.end());
+    support.erase(std::unique(support.begin(), support.end()), support.end());
+    Eigen::MatrixXd block = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(vectors.size()), static_cast<Eigen::Index>(support.size()));
+    for (std::size_t q = 0; q < vectors.size(); ++q)
+        for (const auto& [i, value] : *vectors[q])
+            block(static_cast<Eigen::Index>(q), std::lower_bound(support.begin(), support.end(), i) - support.begin()) = value;
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(block);
+    const auto& p = lu.permutationP().indices();
+    const auto& q = lu.permutationQ().indices();
+    std::vector<int> vector_at(vectors.size());
+    for (std::size_t k = 0; k < vectors.size(); ++k) vector_at[static_cast<std::size_t>(p[static_cast<Eigen::Index>(k)])] = static_cast<int>(k);
+    std::vector<int> out(vectors.size());
+    for (std::size_t k = 0; k < vectors.size(); ++k)
+        out[static_cast<std::size_t>(vector_at[k])] = support[static_cast<std::size_t>(q[static_cast<Eigen::Index>(k)])];
+    return out;
+}
+
+}  // namespace
+
+void TransientForm::make_explicit() {
+    const DaeStructure& s = structure();
+    std::vector<const SparseVec*> ws, vs;
+    for (const auto& w : s.w())
+        if (w.size() > 1) ws.push_back(&w);
+    for (const auto& v : s.v())
+        if (v.size() > 1) vs.push_back(&v);
+    if (ws.empty() && vs.empty()) return;
+    const LinearDae& dae = this->dae();
+    const std::size_t n = dae.size();
+    const std::size_t n0 = system_.size();
+    std::vector<int> rows_chosen = ws.empty() ? std::vector<int>{} : chosen_indices(ws);
+    std::vector<int> cols_chosen = vs.empty() ? std::vector<int>{} : chosen_indices(vs);
+    std::vector<int> replaced_col(n, -1);
+    for (std::size_t q = 0; q < vs.size(); ++q) {
+        common_modes_.emplace_back(cols_chosen[q], *vs[q]);
+        replaced_col[static_cast<std::size_t>(cols_chosen[q])] = static_cast<int>(q);
+    }
+    summed_row_.assign(n, -1);
+    for (std::size_t l = 0; l < ws.size(); ++l) summed_row_[static_cast<std::size_t>(rows_chosen[l])] = static_cast<int>(l);
+    common_block_ = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(vs.size()), static_cast<Eigen::Index>(vs.size()));
+    for (std::size_t m = 0; m < vs.size(); ++m)
+        for (std::size_t q = 0; q < vs.size(); ++q)
+            for (const auto& [k, vk] : *vs[q])
+                if (k == cols_chosen[m]) common_block_(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(q)) = vk;
+
+    // A row of G T and C T: column k as G's, a replaced column j_q as G v_q.
+    std::vector<std::vector<std::pair<int, double>>> feeds(n);
+    for (const auto& [j, v] : common_modes_)
+        for (const auto& [k, vk] : v) feeds[static_cast<std::size_t>(k)].emplace_back(j, vk);
+    auto row_of = [&](std::size_t i) {
+        std::map<int, std::pair<CancellingSum, CancellingSum>> row;
+        for (int k_slot = dae.row_starts()[i]; k_slot < dae.row_starts()[i + 1]; ++k_slot) {
+            const auto slot = static_cast<std::size_t>(k_slot);
+            const int k = dae.row_columns()[slot];
+            const double g = dae.row_g()[slot], c = dae.row_c()[slot];
+            if (replaced_col[static_cast<std::size_t>(k)] < 0) {
+                row[k].first.add(g);
+                row[k].second.add(c);
+            }
+            for (const auto& [j, vk] : feeds[static_cast<std::size_t>(k)]) {
+                row[j].first.add(g * vk);
+                row[j].second.add(c * vk);
+            }
+        }
+        return row;
+    };
+    auto rhs_of = [&](std::size_t row) -> std::vector<RhsTerm> {
+        if (row < n0) return {{static_cast<int>(row), 0, 1.0}};
+        return derived_rows_[row - n0];
+    };
+    std::vector<MatrixEntry> g_entries, c_entries;
+    for (std::size_t i = 0; i < n; ++i) {
+        const int l = summed_row_[i];
+        std::map<int, std::pair<double, double>> row;
+        if (l < 0) {
+            for (const auto& [k, e] : row_of(i)) row[k] = {e.first.value(), e.second.value()};
+        } else {
+            std::map<int, std::pair<CancellingSum, CancellingSum>> sums;
+            std::map<std::pair<int, int>, double> rhs;
+            for (const auto& [r, wr] : *ws[static_cast<std::size_t>(l)]) {
+                for (const auto& [k, e] : row_of(static_cast<std::size_t>(r))) {
+                    sums[k].first.add(wr * e.first.value());
+                    sums[k].second.add(wr * e.second.value());
+                }
+                for (const RhsTerm& t : rhs_of(static_cast<std::size_t>(r))) rhs[{t.row, t.order}] += wr * t.coefficient;
+            }
+            for (const auto& [k, e] : sums) row[k] = {e.first.value(), e.second.value()};
+            std::vector<RhsTerm> terms;
+            for (const auto& [key, coefficient] : rhs)
+                if (coefficient != 0.0) terms.push_back({key.first, key.second, coefficient});
+            summed_rhs_.push_back(std::move(terms));
+            summed_row_[i] = static_cast<int>(summed_rhs_.size()) - 1;
+        }
+        for (const auto& [k, e] : row) {
+            // S C T is zero on the sum rows and the common-mode columns by
+            // construction: what is left there is rounding.
+            const bool exact_zero = l >= 0 || replaced_col[static_cast<std::size_t>(k)] >= 0;
+            if (e.first != 0.0) g_entries.push_back({static_cast<Unknown>(i), k, e.first});
+            if (!exact_zero && e.second != 0.0) c_entries.push_back({static_cast<Unknown>(i), k, e.second});
+        }
+    }
+    explicit_ = std::make_unique<LinearDae>(n, g_entries, c_entries);
+    try {
+        explicit_structure_ = analyse_dae(*explicit_);
+    } catch (const RankError& e) {
+        throw SimulationError(fmt::format("the transient analysis cannot analyse the network's explicit form: {}", e.what()));
+    }
+}
+
+void TransientForm::to_original(std::span<const double> y, std::span<double> x) const {
+    std::copy(y.begin(), y.end(), x.begin());
+    for (const auto& [j, v] : common_modes_) x[static_cast<std::size_t>(j)] = 0.0;
+    for (const auto& [j, v] : common_modes_)
+        for (const auto& [k, vk] : v) x[static_cast<std::size_t>(k)] += vk * y[static_cast<std::size_t>(j)];
+}
+
+void TransientForm::from_original(std::span<const double> x, std::span<double> y) const {
+    std::copy(x.begin(), x.end(), y.begin());
+    if (common_modes_.empty()) return;
+    // The replaced columns first: x_{j_m} = sum_q v_q[j_m] y_{j_q}.
+    Eigen::VectorXd chosen(static_cast<Eigen::Index>(common_modes_.size()));
+    for (std::size_t m = 0; m < common_modes_.size(); ++m)
+        chosen[static_cast<Eigen::Index>(m)] = x[static_cast<std::size_t>(common_modes_[m].first)];
+    Eigen::VectorXd amounts = common_block_.fullPivLu().solve(chosen);
+    for (std::size_t q = 0; q < common_modes_.size(); ++q) y[static_cast<std::size_t>(common_modes_[q].first)] = amounts[static_cast<Eigen::Index>(q)];
+    auto replaced = [&](int k) {
+        return std::any_of(common_modes_.begin(), common_modes_.end(), [&](const auto& c) { return c.first == k; });
+    };
+    for (std::size_t q = 0; q < common_modes_.size(); ++q)
+        for (const auto& [k, vk] : common_modes_[q].second)
+            if (!replaced(k)) y[static_cast<std::size_t>(k)] -= vk * amounts[static_cast<Eigen::Index>(q)];
+}
+
+const std::vector<RhsTerm>* TransientForm::summed_rhs(std::size_t row) const {
+    if (summed_row_.empty() || summed_row_[row] < 0) return nullptr;
+    return &summed_rhs_[static_cast<std::size_t>(summed_row_[row])];
 }
 
 }  // namespace gravelsim

@@ -1,9 +1,11 @@
 #pragma once
 // Internal to the transient analysis.
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
+#include <Eigen/Dense>
 #include <Eigen/SparseCore>
 
 #include "gravelsim/mna/mna_system.hpp"
@@ -61,8 +63,25 @@ public:
     // network has no solution or no index-1 form.
     explicit TransientForm(const MnaSystem& system);
 
-    [[nodiscard]] const LinearDae& dae() const { return reduced_ ? *reduced_ : system_.dae(); }
+    [[nodiscard]] const LinearDae& dae() const {
+        return explicit_ ? *explicit_ : reduced_ ? *reduced_ : system_.dae();
+    }
     [[nodiscard]] bool reduced() const { return reduced_ != nullptr; }
+    // Groups of capacitors without a capacitor to ground (and any other
+    // non-unit null vector of C) are written explicitly: the form's unknowns
+    // are y with x = T y (one unknown of each group replaced by its common
+    // mode) and its equations S (...) (one equation of each group replaced
+    // by the group's sum). Then C is exactly zero on the sum rows and the
+    // common-mode columns, and the residual of a sum has no capacitor
+    // current in it to cancel: a 6 mF floating capacitor's +-1.7e4 A, whose
+    // rounding a 1 Mohm resistor to ground turned into a microvolt of
+    // common mode against a nanovolt tolerance, is gone. x and y are both
+    // size() long; the MNA unknowns are x's first original_size().
+    [[nodiscard]] bool transformed() const { return explicit_ != nullptr; }
+    void to_original(std::span<const double> y, std::span<double> x) const;
+    void from_original(std::span<const double> x, std::span<double> y) const;
+    // The right-hand side of a sum row (a combination of other rows'), or nullptr.
+    [[nodiscard]] const std::vector<RhsTerm>* summed_rhs(std::size_t row) const;
     [[nodiscard]] std::size_t original_size() const { return system_.size(); }
     [[nodiscard]] std::size_t size() const { return dae().size(); }
     // Right-hand sides of the rows past the MNA ones.
@@ -75,7 +94,9 @@ public:
     // True when no unknown of the form has a derivative: nothing to integrate.
     [[nodiscard]] bool stateless() const;
 
-    [[nodiscard]] const DaeStructure& structure() const { return reduced_ ? final_ : original_; }
+    [[nodiscard]] const DaeStructure& structure() const {
+        return explicit_ ? explicit_structure_ : reduced_ ? final_ : original_;
+    }
     // The MNA system's own structure and hidden constraints (the first
     // round), from which a state that a source forces to jump is computed.
     [[nodiscard]] const DaeStructure& original_structure() const { return original_; }
@@ -84,7 +105,14 @@ public:
     [[nodiscard]] const std::vector<std::string>& notes() const { return notes_; }
 
 private:
+    void make_explicit();
     const MnaSystem& system_;
+    std::unique_ptr<LinearDae> explicit_;
+    DaeStructure explicit_structure_;
+    std::vector<std::pair<int, SparseVec>> common_modes_;  // (column of T replaced, v)
+    std::vector<int> summed_row_;                          // row -> index into summed_rhs_, or -1
+    std::vector<std::vector<RhsTerm>> summed_rhs_;
+    Eigen::MatrixXd common_block_;                         // v_q[j_m], to invert T on the replaced columns
     std::unique_ptr<LinearDae> reduced_;
     std::vector<std::vector<RhsTerm>> derived_rows_;
     int highest_order_ = 0;

@@ -50,18 +50,37 @@ long step_budget(const MnaSystem& system, const AnalysisSpec& spec, std::size_t 
     return static_cast<long>(std::clamp(budget, static_cast<double>(spec.options.max_steps), 1e15));
 }
 
-OriginalRates::OriginalRates(const TransientForm& form) : n0_(form.original_size()) {
+OriginalView::OriginalView(const TransientForm& form) : form_(form), n0_(form.original_size()) {
     const auto& dummy = form.dummy_of();
     for (std::size_t j = 0; j < n0_ && j < dummy.size(); ++j)
         if (dummy[j] >= 0) dummies_.emplace_back(j, static_cast<std::size_t>(dummy[j]));
-    if (!dummies_.empty()) rates_.resize(n0_);
+    if (form.transformed()) {
+        x_.resize(form.size());
+        xdot_.resize(form.size());
+        z_full_.resize(form.size());
+    } else if (!dummies_.empty()) {
+        xdot_.resize(n0_);
+    }
 }
 
-std::span<const double> OriginalRates::of(std::span<const double> z, std::span<const double> zdot) {
-    if (dummies_.empty() || zdot.empty()) return zdot.empty() ? zdot : zdot.first(n0_);
-    std::copy(zdot.begin(), zdot.begin() + static_cast<std::ptrdiff_t>(n0_), rates_.begin());
-    for (const auto& [j, w] : dummies_) rates_[j] = z[w];
-    return rates_;
+std::span<const double> OriginalView::values(std::span<const double> z) {
+    if (!form_.transformed()) return z.first(n0_);
+    form_.to_original(z, x_);
+    return std::span<const double>(x_).first(n0_);
+}
+
+std::span<const double> OriginalView::rates(std::span<const double> z, std::span<const double> zdot) {
+    if (zdot.empty()) return zdot;
+    if (!form_.transformed()) {
+        if (dummies_.empty()) return zdot.first(n0_);
+        std::copy(zdot.begin(), zdot.begin() + static_cast<std::ptrdiff_t>(n0_), xdot_.begin());
+        for (const auto& [j, w] : dummies_) xdot_[j] = z[w];
+        return std::span<const double>(xdot_).first(n0_);
+    }
+    // A dummy is not in a common mode (it has no capacitance), so its value is its own.
+    form_.to_original(zdot, xdot_);
+    for (const auto& [j, w] : dummies_) xdot_[j] = z[w];
+    return std::span<const double>(xdot_).first(n0_);
 }
 
 std::string jump_warning(const Circuit& circuit, double t, const std::vector<int>& rows) {

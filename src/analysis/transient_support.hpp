@@ -46,17 +46,21 @@ inline double corner_tolerance(double tstop) { return 1e-12 * std::abs(tstop); }
 // stuck is stopped.
 long step_budget(const MnaSystem& system, const AnalysisSpec& spec, std::size_t rows, std::size_t breakpoints);
 
-// x' of the MNA unknowns from the form's z and z': a state the reduction
-// made algebraic has its derivative in its dummy unknown.
-class OriginalRates {
+// The MNA unknowns and their rates from the form's z and z': through
+// x = T z where the form is explicit (transient_form.hpp), and a state the
+// reduction made algebraic has its derivative in its dummy unknown. The
+// spans returned live until the next call of the same function.
+class OriginalView {
 public:
-    explicit OriginalRates(const TransientForm& form);
-    [[nodiscard]] std::span<const double> of(std::span<const double> z, std::span<const double> zdot);
+    explicit OriginalView(const TransientForm& form);
+    [[nodiscard]] std::span<const double> values(std::span<const double> z);
+    [[nodiscard]] std::span<const double> rates(std::span<const double> z, std::span<const double> zdot);
 
 private:
+    const TransientForm& form_;
     std::vector<std::pair<std::size_t, std::size_t>> dummies_;  // (unknown, its derivative's unknown)
     std::size_t n0_;
-    std::vector<double> rates_;
+    std::vector<double> x_, xdot_, z_full_;
 };
 
 // The user-facing line for states a restart made jump (rows of C x).
