@@ -72,6 +72,12 @@ struct CallbackState {
     // times i's, so every algebraic unknown is as accurate as its own
     // tolerance asks even where it is a small difference of states.
     std::vector<std::vector<std::pair<int, double>>> influence;
+    // What the influence asks of an algebraic unknown i: its tolerance, but
+    // never below peak_tolerance rtol of its peak (SPICE's 1 pA abstol on a
+    // 15 mA current, passed on through a gain of 50, asked 2e-14 V of a
+    // 0.3 V node); and no state is asked for less than rounding allows.
+    std::vector<double> influence_floor;
+    std::vector<double> rounding_floor;
 };
 
 // Callbacks are no-throw trampolines: an exception is kept and reported as an
@@ -121,9 +127,16 @@ int weights_callback(N_Vector y, N_Vector ewt, void* user) noexcept {
         if (!(tolerance > 0.0)) return -1;
         weights[i] = 1.0 / tolerance;
     }
-    for (std::size_t j = 0; j < state->influence.size(); ++j)
-        for (const auto& [i, gain] : state->influence[j])
-            weights[j] = std::max(weights[j], gain * weights[static_cast<std::size_t>(i)]);
+    for (std::size_t j = 0; j < state->influence.size(); ++j) {
+        if (state->influence[j].empty()) continue;
+        double asked = weights[j];
+        for (const auto& [i, gain] : state->influence[j]) {
+            const auto k = static_cast<std::size_t>(i);
+            asked = std::max(asked, gain * std::min(weights[k], 1.0 / state->influence_floor[k]));
+        }
+        const double feasible = 1.0 / std::max(state->rounding_floor[j], 64.0 * 2.2e-16 * std::abs(values[j]));
+        weights[j] = std::max(weights[j], std::min(asked, feasible));
+    }
     return 0;
 }
 
@@ -336,8 +349,13 @@ private:
     void apply_tolerances(double rtol) {
         state_.rtol = rtol;
         state_.atol.resize(n_);
+        state_.influence_floor.resize(n_);
+        state_.rounding_floor.resize(n_);
         for (std::size_t i = 0; i < n_; ++i) {
-            state_.atol[i] = std::min(base_atol_[i], peak_tolerance * rtol * std::max(peaks_[i], floor_[i]));
+            const double scaled = peak_tolerance * rtol * std::max(peaks_[i], floor_[i]);
+            state_.atol[i] = std::min(base_atol_[i], scaled);
+            state_.influence_floor[i] = scaled;
+            state_.rounding_floor[i] = 64.0 * 2.2e-16 * peaks_[i];
             tuned_peaks_[i] = peaks_[i];
         }
     }
@@ -351,8 +369,7 @@ private:
             const double v = std::abs(y[i]);
             if (v <= peaks_[i]) continue;
             peaks_[i] = v;
-            if (v > 2.0 * std::max(tuned_peaks_[i], floor_[i]) && peak_tolerance * rtol_ * std::max(tuned_peaks_[i], floor_[i]) < base_atol_[i])
-                retune = true;
+            if (v > 2.0 * std::max(tuned_peaks_[i], floor_[i])) retune = true;
         }
         if (retune) apply_tolerances(rtol_);
     }

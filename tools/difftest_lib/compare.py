@@ -5,11 +5,13 @@ gravelsim's grid times and
 
     error = max |g - ref| / max(peak, floor)
 
-with peak = max |ref| over the compared samples. The peak is taken over the
-compared samples, not over every ngspice point, because ngspice's first step
-after an inconsistent UIC start carries an impulse (C dv/h through a
-capacitor across a source) that would otherwise inflate the scale and hide
-every later error.
+with peak = max |ref| over the compared samples and over ngspice's own points
+after t = 0, except under UIC its first one: ngspice's first step after an
+inconsistent UIC start carries an impulse (C dv/h through a capacitor across
+a source) that would inflate the scale and hide every later error, while a
+signal that decays between t = 0 and the first compared row (a 40 us
+discharge under a 4 ms grid) is still judged on its size, not on its
+remainder of 1e-42.
 
 The floor is 1e-5 V for v(...) and 1e-9 A for i(...), the issue's
 criterion: a signal is judged on its own peak, never on the circuit's
@@ -89,6 +91,10 @@ def compare(ref, got, probes: list[str], skip_t0: bool, circuit=None,
             continue
         floor = FLOOR.get(p[0], 1e-9)
         rs = readings(ref, p, ts)
+        own = np.abs(ref.signals[p][ref.time > 0])
+        if circuit is not None and circuit.uic and own.size > 1:
+            own = own[1:]
+        own_peak = float(np.max(own)) if own.size else 0.0
         if times is None:
             pairs = [(got.signals[p][mask], r) for r in rs]
         else:
@@ -100,7 +106,7 @@ def compare(ref, got, probes: list[str], skip_t0: bool, circuit=None,
                 cand = (float("inf"), int(np.argmax(~np.isfinite(d))))
             else:
                 k = int(np.argmax(d))
-                cand = (float(d[k] / max(float(np.max(np.abs(r))), floor)), k)
+                cand = (float(d[k] / max(float(np.max(np.abs(r))), own_peak, floor)), k)
             if best is None or cand[0] < best[0]:
                 best = cand
         err, k = best
