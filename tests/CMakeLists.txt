@@ -22,3 +22,18 @@ foreach(suite unit analytic golden)
     gtest_discover_tests(gravelsim_${suite}_tests DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# Every netlist under netlists/difftest/ (minimised failures of tools/difftest
+# and the reproducers of "Core robustness and truth") against default, tight
+# and, where they disagree, tighter ngspice, with the tester's own criterion
+# (1e-3 of each signal's peak, floors 1e-5 V and 1e-9 A): each must pass.
+# Skipped (exit 77) where ngspice is not installed.
+# The tester runs under Debian's /usr/bin/python3 (its shebang), which has numpy.
+file(GLOB difftest_regressions CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/netlists/difftest/*.cir)
+if(difftest_regressions)
+  add_test(NAME DifftestRegressions.EveryMinimisedFailure_AgreesWithTightNgspice
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/difftest --gravelsim $<TARGET_FILE:gravelsim>
+                   --strict --jobs 2 --replay ${difftest_regressions})
+  set_tests_properties(DifftestRegressions.EveryMinimisedFailure_AgreesWithTightNgspice PROPERTIES
+                       SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

@@ -1,6 +1,7 @@
 #pragma once
 // Internal to the transient analysis.
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -46,6 +47,8 @@ public:
     // Nothing to project: every unknown has a derivative, C is regular.
     [[nodiscard]] bool trivial() const { return w_.empty(); }
     void project(double t, const DelayedSignals* history, std::span<double> z);
+    // See SourceTerms::read_derivatives_at.
+    void read_derivatives_at(std::optional<double> at) { sources_.read_derivatives_at(at); }
     void project_rates(double t, const DelayedSignals* history, std::span<double> zdot);
     // From the MNA unknowns before t, the form's z and z' consistent at t.
     // With `charges` (the rows of C x, under UIC) the state first takes

@@ -304,6 +304,7 @@ public:
                 // A source corner: restart at low order so the kink is not smeared.
                 accumulate_stats();
                 restart(reached, original_.values(y_.data()));
+                previous_restart_ = reached;
                 record_history(reached, y_.data(), yp_.data());
                 check(IDAReInit(mem, reached, y_.get(), yp_.get()), "IDAReInit");
                 check(IDASetInitStep(mem, initial_step(reached)), "IDASetInitStep");
@@ -468,16 +469,16 @@ private:
         ++stats_.rows;
     }
 
-    // A row at a corner reads the sources just before it.
+    // A row at a corner reads the sources' slopes from before it.
     void emit_interpolated(TransientSink& sink, double t, bool at_corner, double reached) {
         const double at = std::min(t, reached);
-        const double sources_at = at_corner ? just_before(reached) : t;
+        if (at_corner) consistent_.read_derivatives_at(left_of_corner(reached, previous_restart_));
         check(IDAGetDky(ida_.get(), at, 0, out_.get()), "IDAGetDky");
-        consistent_.project(sources_at, &history_, out_.data());
+        consistent_.project(at, &history_, out_.data());
         std::span<const double> rates;
         if (sink.needs_rates()) {
             check(IDAGetDky(ida_.get(), at, 1, out_rate_.get()), "IDAGetDky");
-            consistent_.project_rates(sources_at, &history_, out_rate_.data());
+            consistent_.project_rates(at, &history_, out_rate_.data());
             rates = original_.rates(out_.data(), out_rate_.data());
         }
         std::span<const double> integrals;
@@ -485,6 +486,7 @@ private:
             check(IDAGetQuadDky(ida_.get(), t, 0, q_out_.get()), "IDAGetQuadDky");
             integrals = std::span<const double>(q_out_.data().data(), quadratures_);
         }
+        if (at_corner) consistent_.read_derivatives_at(std::nullopt);
         SolutionView view{t, original_.values(out_.data()), rates, integrals};
         sink.row(view, SourceContext{t, &history_});
         ++next_row_;
@@ -555,6 +557,7 @@ private:
     std::vector<double> breakpoints_;
     std::size_t next_row_ = 0;
     std::vector<double> held_row_;
+    double previous_restart_ = 0.0;
     long max_steps_ = 0;
     int jump_count_ = 0;
     double rtol_ = 0;

@@ -25,7 +25,7 @@ std::span<const double> SourceTerms::at_order(double t, const DelayedSignals* hi
     }
     if (!filled_[index]) {
         by_order_[index].resize(system_.size());
-        mna(t, history, order, by_order_[index]);
+        mna(order > 0 && derivatives_at_ ? *derivatives_at_ : t, history, order, by_order_[index]);
         filled_[index] = true;
     }
     return by_order_[index];
@@ -38,10 +38,15 @@ double SourceTerms::combine(const std::vector<RhsTerm>& terms, double t, const D
     return sum;
 }
 
+void SourceTerms::read_derivatives_at(std::optional<double> at) {
+    derivatives_at_ = at;
+    std::fill(filled_.begin(), filled_.end(), false);
+}
+
 void SourceTerms::evaluate(double t, const DelayedSignals* history, int order, std::span<double> out) {
     const std::size_t n0 = system_.size();
     if (!form_.reduced() && !form_.transformed()) {
-        mna(t, history, order, out);
+        mna(order > 0 && derivatives_at_ ? *derivatives_at_ : t, history, order, out);
         return;
     }
     // The history may change between calls at the same t (a sample replaced

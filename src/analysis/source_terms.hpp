@@ -1,5 +1,6 @@
 #pragma once
 // Internal to the transient analysis.
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -20,6 +21,11 @@ public:
     // d^order B / dt^order of the MNA rows only.
     void mna(double t, const DelayedSignals* history, int order, std::span<double> out) const;
     [[nodiscard]] double combine(const std::vector<RhsTerm>& terms, double t, const DelayedSignals* history, int order);
+    // Until cleared, terms of derivative order 1 and up are read at `at`
+    // instead of the time asked for: a row at a source corner takes the
+    // sources' slopes from before it (transient_support.hpp), their values
+    // (continuous) at the corner itself.
+    void read_derivatives_at(std::optional<double> at);
 
 private:
     std::span<const double> at_order(double t, const DelayedSignals* history, int order);
@@ -28,6 +34,7 @@ private:
     std::vector<std::vector<double>> by_order_;
     std::vector<bool> filled_;
     double filled_t_ = 0;
+    std::optional<double> derivatives_at_;
     const DelayedSignals* filled_history_ = nullptr;
 };
 

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -137,7 +138,12 @@ public:
                 integrate(from, t);
             }
             t_done = std::max(t_done, t);
-            if (t > 0.0) solve(at_corner(corners, t, tran.tstop) ? just_before(t) : t, sink.needs_rates());
+            if (t > 0.0) {
+                std::optional<double> slopes_at = slopes_time(corners, t, tran.tstop);
+                consistent_.read_derivatives_at(slopes_at);
+                solve(t, sink.needs_rates());
+                consistent_.read_derivatives_at(std::nullopt);
+            }
             SolutionView view{t, original_.values(z_),
                               sink.needs_rates() ? original_.rates(z_, zdot_) : std::span<const double>{}, integrals_};
             if (t <= 0.0 && !held_row.empty()) view = SolutionView{t, held_row, at_rest, integrals_};
@@ -150,9 +156,14 @@ public:
 private:
     const DelayedSignals* delayed() const { return history_.empty() ? nullptr : &history_; }
 
-    static bool at_corner(const std::vector<double>& corners, double t, double tstop) {
+    // Where a row at a corner reads the sources' slopes: before the corner
+    // (the row's time and the corner's may differ by rounding); nullopt
+    // for a row at no corner.
+    static std::optional<double> slopes_time(const std::vector<double>& corners, double t, double tstop) {
         auto near = std::lower_bound(corners.begin(), corners.end(), t - corner_tolerance(tstop));
-        return near != corners.end() && *near <= t + corner_tolerance(tstop);
+        if (near == corners.end() || *near > t + corner_tolerance(tstop)) return std::nullopt;
+        const double previous = near == corners.begin() ? 0.0 : *(near - 1);
+        return left_of_corner(*near, previous);
     }
 
     void solve(double t, bool with_rates) {

@@ -33,8 +33,12 @@ TransientStart initial_state(const MnaSystem& system, const AnalysisSpec& spec);
 // whose row at t = 0 is the consistent start itself.
 std::vector<double> operating_point_row(const AnalysisSpec& spec, const TransientStart& start);
 
-// Where a row at a corner reads the sources: just before it.
-inline double just_before(double t) { return std::nextafter(t, -1e300); }
+// Where a row at a corner reads the sources' slopes: before it by 1e-9 of
+// its time (the period arithmetic of a PULSE rounds by more than an ulp),
+// and by no more than 1e-3 of the segment before it.
+inline double left_of_corner(double corner, double previous) {
+    return corner - std::min(1e-9 * std::abs(corner) + 1e-300, 1e-3 * (corner - previous));
+}
 
 // Rows within this of a corner are at the corner (its time and the grid's
 // differ by rounding).
