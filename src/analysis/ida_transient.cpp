@@ -42,6 +42,15 @@ constexpr double ida_rtol_per_reltol = 1e-4;
 // alone, comes within 2e-5 of a tight ngspice run.
 constexpr double peak_tolerance = 1000.0;
 
+// An algebraic unknown's absolute tolerance in IDAS's Newton test, in units
+// of vntol or abstol.
+constexpr double newton_slack = 1e3;
+
+// How much finer than its own relative tolerance a state may have to be
+// resolved for the algebraic unknowns derived from it (a current that is
+// the small difference of two node voltages needs it).
+constexpr double influence_reach = 1e-3;
+
 // The influence of the states on the algebraic unknowns is kept for
 // networks where it has at most this many entries (a dense k x n map).
 constexpr std::size_t max_influence_entries = 2'000'000;
@@ -75,9 +84,15 @@ struct CallbackState {
     // What the influence asks of an algebraic unknown i: its tolerance, but
     // never below peak_tolerance rtol of its peak (SPICE's 1 pA abstol on a
     // 15 mA current, passed on through a gain of 50, asked 2e-14 V of a
-    // 0.3 V node); and no state is asked for less than rounding allows.
+    // 0.3 V node); and of a state never below influence_reach rtol of its
+    // size, which a Newton solve's rounding can still beat (a tolerance of
+    // 64 ulp froze a run at steps of 1e-24 s).
     std::vector<double> influence_floor;
     std::vector<double> rounding_floor;
+    // The absolute accuracy each unknown's value stands for (atol is what
+    // IDAS sees: for an algebraic unknown, only its Newton test does, and
+    // the rows are projected exactly anyway, so there it is looser).
+    std::vector<double> accuracy;
 };
 
 // Callbacks are no-throw trampolines: an exception is kept and reported as an
@@ -132,9 +147,10 @@ int weights_callback(N_Vector y, N_Vector ewt, void* user) noexcept {
         double asked = weights[j];
         for (const auto& [i, gain] : state->influence[j]) {
             const auto k = static_cast<std::size_t>(i);
-            asked = std::max(asked, gain * std::min(weights[k], 1.0 / state->influence_floor[k]));
+            const double own = state->rtol * std::abs(values[k]) + state->accuracy[k];
+            asked = std::max(asked, gain / std::max(own, state->influence_floor[k]));
         }
-        const double feasible = 1.0 / std::max(state->rounding_floor[j], 64.0 * 2.2e-16 * std::abs(values[j]));
+        const double feasible = 1.0 / std::max(state->rounding_floor[j], influence_reach * state->rtol * std::abs(values[j]));
         weights[j] = std::max(weights[j], std::min(asked, feasible));
     }
     return 0;
@@ -237,6 +253,7 @@ public:
         check(IDASetUserData(mem, &state_), "IDASetUserData");
         rtol_ = spec_.options.reltol * ida_rtol_per_reltol;
         state_.influence = consistent_.influence(max_influence_entries);
+        const bool suppress = set_error_test_mask();
         set_tolerances();
         check(IDAWFtolerances(mem, weights_callback), "IDAWFtolerances");
         auto linear = make_linear_solver(dae_, spec_.options.solver, y_, ctx_, state_);
@@ -244,7 +261,6 @@ public:
         check(IDASetLinearSolver(mem, linear.solver->get(), linear.matrix->get()), "IDASetLinearSolver");
         check(IDASetJacFn(mem, linear.name == "dense" ? dense_jacobian_callback : sparse_jacobian_callback),
               "IDASetJacFn");
-        const bool suppress = set_error_test_mask();
         check(IDASetSuppressAlg(mem, suppress ? SUNTRUE : SUNFALSE), "IDASetSuppressAlg");
         max_steps_ = step_budget(sys_, spec_, grid_.size(), breakpoints_.size());
         check(IDASetMaxNumSteps(mem, max_steps_), "IDASetMaxNumSteps");
@@ -313,7 +329,10 @@ public:
                     check(IDAGetQuad(mem, &tq, q_.get()), "IDAGetQuad");
                     check(IDAQuadReInit(mem, q_.get()), "IDAQuadReInit");
                 }
-                while (next_break < breakpoints_.size() && breakpoints_[next_break] <= reached) ++next_break;
+                // IDA may stop an ulp short of a corner: one within rounding of it is passed.
+                while (next_break < breakpoints_.size() &&
+                       breakpoints_[next_break] <= reached + corner_tolerance(tran_.tstop))
+                    ++next_break;
                 set_stop(reached, next_break);
             }
         }
@@ -350,13 +369,18 @@ private:
     void apply_tolerances(double rtol) {
         state_.rtol = rtol;
         state_.atol.resize(n_);
+        state_.accuracy.resize(n_);
         state_.influence_floor.resize(n_);
         state_.rounding_floor.resize(n_);
         for (std::size_t i = 0; i < n_; ++i) {
             const double scaled = peak_tolerance * rtol * std::max(peaks_[i], floor_[i]);
-            state_.atol[i] = std::min(base_atol_[i], scaled);
+            state_.accuracy[i] = std::min(base_atol_[i], scaled);
+            // An algebraic unknown's Newton correction stops at the rounding
+            // of its equation's terms (a 1e-13 A current beside 250 A of
+            // capacitor currents: 2.5 million convergence failures).
+            state_.atol[i] = tested_[i] != 0.0 ? state_.accuracy[i] : newton_slack * base_atol_[i];
             state_.influence_floor[i] = scaled;
-            state_.rounding_floor[i] = 64.0 * 2.2e-16 * peaks_[i];
+            state_.rounding_floor[i] = std::max(influence_reach * rtol * peaks_[i], 1e-300);
             tuned_peaks_[i] = peaks_[i];
         }
     }
@@ -399,6 +423,7 @@ private:
             for (const auto& [u, factor] : d->sense->terms)
                 if (u != ground && factor != 0.0) tested[static_cast<std::size_t>(u)] = 1.0;
         }
+        tested_ = tested;
         std::copy(tested.begin(), tested.end(), id_.data().begin());
         check(IDASetId(ida_.get(), id_.get()), "IDASetId");
         const bool any_tested = std::any_of(tested.begin(), tested.end(), [](double d) { return d != 0.0; });
@@ -561,7 +586,7 @@ private:
     long max_steps_ = 0;
     int jump_count_ = 0;
     double rtol_ = 0;
-    std::vector<double> base_atol_, floor_, peaks_, tuned_peaks_;
+    std::vector<double> base_atol_, floor_, peaks_, tuned_peaks_, tested_;
     TransientStats stats_;
 };
 

@@ -66,6 +66,13 @@ class Scratch:
         shutil.rmtree(self.path, ignore_errors=True)
 
 
+def gear_agrees(c: Circuit, gs, d: str, rung: int, timeout: float, cmp) -> bool:
+    """The last word before 'wrong': a converged trapezoidal reference can
+    still ring where Gear does not (ngspice.run_gear)."""
+    g = ngspice.run_gear(c, d, rung, timeout)
+    return g.ok and cmp(g).ok
+
+
 def judge(c: Circuit, gs, ng, d: str, timeout: float, always_tight: bool = False) -> Verdict:
     """The verdict on a gravelsim run that exited 0, given default ngspice's."""
     probes = c.probes()
@@ -99,6 +106,10 @@ def judge(c: Circuit, gs, ng, d: str, timeout: float, always_tight: bool = False
     # do not, a tighter run must agree with the tight one.
     spread = compare.compare(tg, ng, probes, skip_t0(c, gs), c, times=gs.time)
     if spread.worst_error <= compare.TOLERANCE / 2:
+        if gear_agrees(c, gs, d, rung, timeout, cmp):
+            return Verdict("pass", worst=tc.worst, error=tc.worst_error, reference="gear",
+                           default_cmp=dc, tight_cmp=tc,
+                           note=f"trapezoidal ngspice rings; tight Gear ngspice agrees{ladder}")
         return Verdict("wrong", worst=tc.worst, error=tc.worst_error, reference="tight",
                        default_cmp=dc, tight_cmp=tc,
                        note=f"default and tight ngspice agree to {spread.worst_error:.1e}{ladder}")
@@ -119,6 +130,10 @@ def judge(c: Circuit, gs, ng, d: str, timeout: float, always_tight: bool = False
                        tight_cmp=tc, tighter_cmp=ttc,
                        note=f"tight and tighter ngspice differ by {spread.worst_error:.1e} "
                             f"({spread.worst}){ladder}")
+    if gear_agrees(c, gs, d, rung, timeout, cmp):
+        return Verdict("pass", worst=ttc.worst, error=ttc.worst_error, reference="gear",
+                       default_cmp=dc, tight_cmp=tc, tighter_cmp=ttc,
+                       note=f"trapezoidal ngspice rings; tight Gear ngspice agrees{ladder}")
     return Verdict("wrong", worst=ttc.worst, error=ttc.worst_error, reference="tighter",
                    default_cmp=dc, tight_cmp=tc, tighter_cmp=ttc,
                    note=f"tight and tighter ngspice agree to {spread.worst_error:.1e}{ladder}")

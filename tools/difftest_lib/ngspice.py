@@ -138,3 +138,13 @@ def run_tight(c: Circuit, workdir: str, timeout: float = 60.0) -> tuple[NgResult
 
 def run_tighter(c: Circuit, workdir: str, rung: int, timeout: float = 60.0) -> NgResult:
     return run(c, workdir, TIGHT_LADDER[rung], TIGHTER_TMAX_DIVISOR, timeout, name="tighter")
+
+
+def run_gear(c: Circuit, workdir: str, rung: int, timeout: float = 60.0) -> NgResult:
+    """The tight reference integrated by Gear (BDF2) instead of the
+    trapezoidal rule: after a slope discontinuity the trapezoidal rule leaves
+    an undamped period-2 oscillation on algebraic quantities (the current of
+    a capacitor across a sine source alternates 1.121/1.138 around the exact
+    1.1295, at tight and tighter settings alike), which Gear does not."""
+    options = dict(TIGHT_LADDER[max(rung, 0)], method="gear")
+    return run(c, workdir, options, TIGHT_TMAX_DIVISOR, timeout, name="gear")
