@@ -354,9 +354,14 @@ private:
         const double rtol = spec_.options.reltol * ida_rtol_per_reltol;
         base_atol_.resize(n_);
         floor_.resize(n_);
+        time_scale_.resize(n_);
         for (std::size_t i = 0; i < n_; ++i) {
             const bool node = sys_.circuit().is_node(static_cast<Unknown>(tolerance_source(i)));
             base_atol_[i] = node ? spec_.options.vntol : spec_.options.abstol;
+            // A dummy derivative is in units per second: its rounding grows
+            // as 1/L (a 60 nH inductor's current rate), so its Newton
+            // tolerance is the unknown's over a thousandth of the output step.
+            time_scale_[i] = i >= n0_ ? 1e-3 * tran_.tstep : 1.0;
             floor_[i] = node ? 10.0 * spec_.options.vntol : 1000.0 * spec_.options.abstol;
         }
         peaks_.assign(n_, 0.0);
@@ -373,12 +378,12 @@ private:
         state_.influence_floor.resize(n_);
         state_.rounding_floor.resize(n_);
         for (std::size_t i = 0; i < n_; ++i) {
-            const double scaled = peak_tolerance * rtol * std::max(peaks_[i], floor_[i]);
+            const double scaled = peak_factor(peaks_[i], floor_[i]) * rtol * std::max(peaks_[i], floor_[i]);
             state_.accuracy[i] = std::min(base_atol_[i], scaled);
             // An algebraic unknown's Newton correction stops at the rounding
             // of its equation's terms (a 1e-13 A current beside 250 A of
             // capacitor currents: 2.5 million convergence failures).
-            state_.atol[i] = tested_[i] != 0.0 ? state_.accuracy[i] : newton_slack * base_atol_[i];
+            state_.atol[i] = tested_[i] != 0.0 ? state_.accuracy[i] : newton_slack * base_atol_[i] / time_scale_[i];
             state_.influence_floor[i] = scaled;
             state_.rounding_floor[i] = std::max(influence_reach * rtol * peaks_[i], 1e-300);
             tuned_peaks_[i] = peaks_[i];
@@ -397,6 +402,17 @@ private:
             if (v > 2.0 * std::max(tuned_peaks_[i], floor_[i])) retune = true;
         }
         if (retune) apply_tolerances(rtol_);
+    }
+
+    // peak_tolerance for a signal well above its floor; near the floor,
+    // where an error of 1e-3 of the floor is already 1e-3 of the signal,
+    // ten times finer (100 rtol at 10 floors and below, log-linear up to
+    // 1000 floors): a 7.6 uV node and a 7 pA tank current were 1.1e-3 and
+    // 6e-3 of the floors off a tight ngspice run with peak_tolerance alone.
+    static double peak_factor(double peak, double floor) {
+        const double above = std::log10(std::max(peak / floor, 1.0));  // decades above the floor
+        const double share = std::clamp((above - 1.0) / 2.0, 0.0, 1.0);
+        return peak_tolerance * std::pow(10.0, share - 1.0);
     }
 
     // The unknown whose kind (voltage or current) sets unknown i's
@@ -586,7 +602,7 @@ private:
     long max_steps_ = 0;
     int jump_count_ = 0;
     double rtol_ = 0;
-    std::vector<double> base_atol_, floor_, peaks_, tuned_peaks_, tested_;
+    std::vector<double> base_atol_, floor_, peaks_, tuned_peaks_, tested_, time_scale_;
     TransientStats stats_;
 };
 
