@@ -285,3 +285,47 @@ C1 2 0 1u
 
 }  // namespace
 }  // namespace gravelsim
+
+namespace gravelsim {
+namespace {
+
+// tools/difftest seed 458: both capacitors across sources, so nothing is
+// integrated, and i(V2) = -(C2 V2' + V2/R2 + (V2 - v3)/R3) with v3 from its
+// node. ngspice's trapezoidal and Gear runs, tight and tighter, were 3e-3 of
+// the peak off it (the tester called gravelsim wrong); gravelsim is exact.
+TEST(ConstrainedStates, CapacitorsAcrossPulseAndSineSources_CurrentsMatchTheClosedForm) {
+    Table table = simulate(R"(difftest seed 458
+V1 1 0 DC 0.0 PULSE(0.0 0.4465 0.0 8.03e-06 1.995e-08 4.881e-05 0.0001745)
+C1 1 0 9.773e-05
+R1 1 0 3.962
+V2 2 0 DC 0.0 SIN(0.0 2.539 1373.0)
+C2 2 0 5.556e-05
+R2 2 0 11.73
+R3 2 3 4.191
+R4 3 0 6.94
+R5 1 3 20.74
+.tran 3.62921e-05 0.00646
+.print tran v(3) i(v2)
+.end
+)");
+    const double r2 = 11.73, r3 = 4.191, r4 = 6.94, r5 = 20.74, c2 = 5.556e-05, w = 2 * pi * 1373.0;
+    auto pulse = [](double t) {
+        const double tr = 8.03e-06, tf = 1.995e-08, pw = 4.881e-05, per = 0.0001745, high = 0.4465;
+        const double p = std::fmod(t, per);
+        return p < tr ? high * p / tr : p < tr + pw ? high : p < tr + pw + tf ? high * (1 - (p - tr - pw) / tf) : 0.0;
+    };
+    const auto time = table.values("time"), v3 = table.values("v(3)"), iv2 = table.values("i(v2)");
+    double worst = 0, peak = 0;
+    for (std::size_t k = 1; k < time.size(); ++k) {  // row 0: the operating point, at rest
+        const double t = time[k], v2 = 2.539 * std::sin(1373.0 * t * 2 * pi), dv2 = 2.539 * w * std::cos(1373.0 * t * 2 * pi);
+        const double node3 = (v2 / r3 + pulse(t) / r5) / (1 / r3 + 1 / r4 + 1 / r5);
+        const double exact = -(c2 * dv2 + v2 / r2 + (v2 - node3) / r3);
+        EXPECT_NEAR(v3[k], node3, 1e-12) << "t = " << t;
+        worst = std::max(worst, std::abs(iv2[k] - exact));
+        peak = std::max(peak, std::abs(exact));
+    }
+    EXPECT_LT(worst / peak, 1e-12);
+}
+
+}  // namespace
+}  // namespace gravelsim

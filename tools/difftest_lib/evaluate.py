@@ -66,11 +66,15 @@ class Scratch:
         shutil.rmtree(self.path, ignore_errors=True)
 
 
-def gear_agrees(c: Circuit, gs, d: str, rung: int, timeout: float, cmp) -> bool:
+def gear_agrees(c: Circuit, gs, d: str, rung: int, timeout: float, cmp):
     """The last word before 'wrong': a converged trapezoidal reference can
-    still ring where Gear does not (ngspice.run_gear)."""
+    still ring where Gear does not (ngspice.run_gear). The comparison with
+    the Gear reference if gravelsim agrees with it, else None."""
     g = ngspice.run_gear(c, d, rung, timeout)
-    return g.ok and cmp(g).ok
+    if not g.ok:
+        return None
+    gc = cmp(g)
+    return gc if gc.ok else None
 
 
 def judge(c: Circuit, gs, ng, d: str, timeout: float, always_tight: bool = False) -> Verdict:
@@ -106,8 +110,8 @@ def judge(c: Circuit, gs, ng, d: str, timeout: float, always_tight: bool = False
     # do not, a tighter run must agree with the tight one.
     spread = compare.compare(tg, ng, probes, skip_t0(c, gs), c, times=gs.time)
     if spread.worst_error <= compare.TOLERANCE / 2:
-        if gear_agrees(c, gs, d, rung, timeout, cmp):
-            return Verdict("pass", worst=tc.worst, error=tc.worst_error, reference="gear",
+        if (gc := gear_agrees(c, gs, d, rung, timeout, cmp)) is not None:
+            return Verdict("pass", worst=gc.worst, error=gc.worst_error, reference="gear",
                            default_cmp=dc, tight_cmp=tc,
                            note=f"trapezoidal ngspice rings; tight Gear ngspice agrees{ladder}")
         return Verdict("wrong", worst=tc.worst, error=tc.worst_error, reference="tight",
@@ -130,8 +134,8 @@ def judge(c: Circuit, gs, ng, d: str, timeout: float, always_tight: bool = False
                        tight_cmp=tc, tighter_cmp=ttc,
                        note=f"tight and tighter ngspice differ by {spread.worst_error:.1e} "
                             f"({spread.worst}){ladder}")
-    if gear_agrees(c, gs, d, rung, timeout, cmp):
-        return Verdict("pass", worst=ttc.worst, error=ttc.worst_error, reference="gear",
+    if (gc := gear_agrees(c, gs, d, rung, timeout, cmp)) is not None:
+        return Verdict("pass", worst=gc.worst, error=gc.worst_error, reference="gear",
                        default_cmp=dc, tight_cmp=tc, tighter_cmp=ttc,
                        note=f"trapezoidal ngspice rings; tight Gear ngspice agrees{ladder}")
     return Verdict("wrong", worst=ttc.worst, error=ttc.worst_error, reference="tighter",
