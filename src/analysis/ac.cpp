@@ -2,11 +2,14 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include <Eigen/SparseLU>
 #include <fmt/format.h>
 
+#include "gravelsim/analysis/operating_point.hpp"
 #include "gravelsim/analysis/simulation_error.hpp"
+#include "gravelsim/mna/nonlinear_dae.hpp"
 
 namespace gravelsim {
 
@@ -49,10 +52,14 @@ std::vector<double> ac_frequencies(const AcSpec& spec, double reltol) {
 void run_ac(const MnaSystem& system, const AcSpec& spec, AcSink& sink) {
     using Complex = std::complex<double>;
     const auto n = static_cast<Eigen::Index>(system.size());
-    const auto& starts = system.column_starts();
-    const auto& rows = system.row_indices();
-    const auto& g = system.g_values();
-    const auto& c = system.c_values();
+    // A nonlinear network is solved linearised at its DC operating point, as in SPICE.
+    std::optional<LinearDae> small_signal;
+    if (system.is_nonlinear()) small_signal = linearised_at_operating_point(system);
+    const LinearDae& equations = small_signal ? *small_signal : system.dae();
+    const auto& starts = equations.column_starts();
+    const auto& rows = equations.row_indices();
+    const auto& g = equations.g_values();
+    const auto& c = equations.c_values();
     Eigen::SparseLU<Eigen::SparseMatrix<Complex>, Eigen::COLAMDOrdering<int>> lu;
     std::vector<Complex> b(static_cast<std::size_t>(n));
     std::vector<Element::ComplexEntry> extra;
@@ -60,7 +67,7 @@ void run_ac(const MnaSystem& system, const AcSpec& spec, AcSink& sink) {
     for (double f : ac_frequencies(spec, system.circuit().analysis.options.reltol)) {
         const double omega = 2.0 * std::numbers::pi * f;
         std::vector<Eigen::Triplet<Complex>> triplets;
-        triplets.reserve(system.nonzeros());
+        triplets.reserve(equations.nonzeros());
         for (Eigen::Index j = 0; j < n; ++j) {
             for (int s = starts[static_cast<std::size_t>(j)]; s < starts[static_cast<std::size_t>(j) + 1]; ++s) {
                 auto slot = static_cast<std::size_t>(s);

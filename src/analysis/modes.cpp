@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
+#include "gravelsim/analysis/operating_point.hpp"
 #include "gravelsim/analysis/simulation_error.hpp"
 
 namespace gravelsim {
@@ -17,6 +18,12 @@ std::vector<Mode> compute_modes(const MnaSystem& system) {
     if (system.size() > dense_limit) {
         throw SimulationError(fmt::format(".modes solves a dense eigenproblem; {} unknowns is more than its limit of {}",
                                           system.size(), dense_limit));
+    }
+    if (system.is_nonlinear()) {
+        // The modes of the small-signal network at the operating point.
+        const LinearDae equations = linearised_at_operating_point(system);
+        return compute_modes(Eigen::MatrixXd(equations.g_matrix()), Eigen::MatrixXd(equations.c_matrix()),
+                             system.circuit());
     }
     return compute_modes(Eigen::MatrixXd(system.g_matrix()), Eigen::MatrixXd(system.c_matrix()), system.circuit());
 }

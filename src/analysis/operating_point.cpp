@@ -1,4 +1,5 @@
 #include "gravelsim/analysis/operating_point.hpp"
+#include "newton_operating_point.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "gravelsim/analysis/simulation_error.hpp"
+#include "gravelsim/mna/nonlinear_dae.hpp"
 
 namespace gravelsim {
 namespace {
@@ -182,6 +184,14 @@ std::vector<double> solve_operating_point(const MnaSystem& system, const std::ve
 
 HeldOperatingPoint solve_held_operating_point(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
                                               double t) {
+    if (system.is_nonlinear()) {
+        if (!held.empty()) {
+            throw SimulationError(
+                ".ic holds in a network with nonlinear elements (B sources) are not supported yet; use '.tran ... "
+                "uic' with IC= on the capacitors and inductors instead");
+        }
+        return {solve_newton_operating_point(system, t, {}), false, {}};
+    }
     OperatingPointSolve hard = solve_with_holds(system, held, t, 0.0);
     if (hard.ok) return {std::move(hard.x), false, {}};
     if (!held.empty()) {
@@ -221,6 +231,12 @@ HeldOperatingPoint solve_held_operating_point(const MnaSystem& system, const std
     }
     throw SimulationError(fmt::format("the DC operating point is singular; the network does not determine {}",
                                       singular_culprits(hard.a, system.circuit())));
+}
+
+LinearDae linearised_at_operating_point(const MnaSystem& system) {
+    std::vector<double> x = solve_operating_point(system, system.circuit().analysis.initial_conditions, 0.0);
+    NonlinearDae dae(system);
+    return dae.linearised(0.0, x);
 }
 
 }  // namespace gravelsim

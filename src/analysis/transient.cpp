@@ -15,6 +15,11 @@ TransientStats run_transient(const MnaSystem& system, const AnalysisSpec& spec, 
     try {
         // The operating point first, as in ngspice: its failure is the one a user expects to read.
         TransientStart start = initial_state(system, spec);
+        if (system.is_nonlinear()) {
+            TransientStats stats = integrate_nonlinear(system, spec, start, sink, stop);
+            stats.warnings.insert(stats.warnings.begin(), start.warnings.begin(), start.warnings.end());
+            return stats;
+        }
         TransientForm form(system);
         TransientStats stats = form.stateless() ? evaluate_without_states(system, form, spec, start, sink, stop)
                                                 : integrate_with_ida(system, form, spec, start, sink, stop);

@@ -16,4 +16,9 @@ TransientStats integrate_with_ida(const MnaSystem& system, const TransientForm& 
 TransientStats evaluate_without_states(const MnaSystem& system, const TransientForm& form, const AnalysisSpec& spec,
                                        const TransientStart& start, TransientSink& sink, const StopRequest* stop);
 
+// A network with nonlinear elements: IDAS integrates the MNA equations
+// with the elements' exact Jacobian (nonlinear_transient.cpp).
+TransientStats integrate_nonlinear(const MnaSystem& system, const AnalysisSpec& spec, const TransientStart& start,
+                                   TransientSink& sink, const StopRequest* stop);
+
 }  // namespace gravelsim

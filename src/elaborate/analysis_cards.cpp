@@ -356,8 +356,13 @@ void Elaborator::read_options(const netlist::DotCard& card) {
             else if (v) diags_.error(item.value.loc, "wavelength must be positive");
             continue;
         }
-        double* target = key == "reltol" ? &o.reltol : key == "abstol" ? &o.abstol : key == "vntol" ? &o.vntol : nullptr;
-        const bool count = key == "maxsteps" || key == "maxrows";
+        double* target = key == "reltol" ? &o.reltol
+                         : key == "abstol" ? &o.abstol
+                         : key == "vntol"  ? &o.vntol
+                         : key == "gmin"   ? &o.gmin
+                                           : nullptr;
+        const bool count = key == "maxsteps" || key == "maxrows" || key == "itl1" || key == "gminsteps" ||
+                           key == "srcsteps";
         if (target == nullptr && !count) {
             diags_.warning(item.name_loc, fmt::format("option '{}' is not used by gravelsim; ignored", item.name));
             continue;
@@ -378,8 +383,15 @@ void Elaborator::read_options(const netlist::DotCard& card) {
             if (key == "maxsteps") {
                 o.max_steps = static_cast<long>(*v);
                 o.max_steps_given = true;
+            } else if (key == "itl1") {
+                o.itl1 = static_cast<long>(*v);
+            } else if (key == "gminsteps") {
+                o.gmin_steps = static_cast<long>(*v);
+            } else if (key == "srcsteps") {
+                o.src_steps = static_cast<long>(*v);
+            } else {
+                o.max_rows = static_cast<std::size_t>(*v);
             }
-            else o.max_rows = static_cast<std::size_t>(*v);
             continue;
         }
         *target = *v;

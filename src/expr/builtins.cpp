@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "gravelsim/util/suggest.hpp"
 
@@ -16,33 +17,80 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 double min_of(double a, double b) { return (std::isnan(a) || std::isnan(b)) ? kNaN : (b < a ? b : a); }
 double max_of(double a, double b) { return (std::isnan(a) || std::isnan(b)) ? kNaN : (b > a ? b : a); }
 double sign_of(double x) { return std::isnan(x) ? kNaN : static_cast<double>((x > 0) - (x < 0)); }
+// ngspice's step: u(0) = 1/2.
+double step_of(double x) { return std::isnan(x) ? kNaN : (x > 0 ? 1.0 : (x < 0 ? 0.0 : 0.5)); }
+double ramp_of(double x) { return std::isnan(x) ? kNaN : (x > 0 ? x : 0.0); }
+double clamp01(double x) { return std::isnan(x) ? kNaN : (x < 0 ? 0.0 : (x > 1 ? 1.0 : x)); }
+// ngspice's pwr(x, y) = sgn(x)|x|^y: odd powers of a signed quantity.
+double signed_power(double x, double y) { return sign_of(x) * std::pow(std::fabs(x), y); }
+
+double zero_slope(double /*x*/, double /*fx*/) { return 0.0; }
+
+// The power rule where the exponent is constant, and the full derivative
+// where it is not: x^y ln x is only defined for x > 0.
+void power_slopes(double a, double b, double& da, double& db) {
+    da = b == 0.0 ? 0.0 : b * std::pow(a, b - 1.0);
+    db = a > 0 ? std::pow(a, b) * std::log(a) : (a == 0.0 && b > 0 ? 0.0 : kNaN);
+}
+
+void signed_power_slopes(double a, double b, double& da, double& db) {
+    const double m = std::fabs(a);
+    da = b == 0.0 ? 0.0 : b * std::pow(m, b - 1.0);
+    db = m > 0 ? sign_of(a) * std::pow(m, b) * std::log(m) : 0.0;
+}
+
+// min and max take the selected operand's derivative (ngspice); at a tie, the first.
+void min_slopes(double a, double b, double& da, double& db) {
+    const bool first = !(b < a);
+    da = first ? 1.0 : 0.0;
+    db = first ? 0.0 : 1.0;
+}
+void max_slopes(double a, double b, double& da, double& db) {
+    const bool first = !(b > a);
+    da = first ? 1.0 : 0.0;
+    db = first ? 0.0 : 1.0;
+}
+
+void atan2_slopes(double y, double x, double& dy, double& dx) {
+    const double r2 = x * x + y * y;
+    dy = x / r2;
+    dx = -y / r2;
+}
 
 // Lambdas rather than &std::sin: taking the address of standard library functions is unspecified.
 constexpr std::array kBuiltins{
-    Builtin{"sin", [](double x) { return std::sin(x); }},
-    Builtin{"cos", [](double x) { return std::cos(x); }},
-    Builtin{"tan", [](double x) { return std::tan(x); }},
-    Builtin{"asin", [](double x) { return std::asin(x); }},
-    Builtin{"acos", [](double x) { return std::acos(x); }},
-    Builtin{"atan", [](double x) { return std::atan(x); }},
-    Builtin{"atan2", nullptr, [](double y, double x) { return std::atan2(y, x); }},
-    Builtin{"sinh", [](double x) { return std::sinh(x); }},
-    Builtin{"cosh", [](double x) { return std::cosh(x); }},
-    Builtin{"tanh", [](double x) { return std::tanh(x); }},
-    Builtin{"exp", [](double x) { return std::exp(x); }},
-    Builtin{"log", [](double x) { return std::log(x); }},
+    Builtin{"sin", [](double x) { return std::sin(x); }, nullptr, [](double x, double) { return std::cos(x); }},
+    Builtin{"cos", [](double x) { return std::cos(x); }, nullptr, [](double x, double) { return -std::sin(x); }},
+    Builtin{"tan", [](double x) { return std::tan(x); }, nullptr, [](double, double f) { return 1.0 + f * f; }},
+    Builtin{"asin", [](double x) { return std::asin(x); }, nullptr,
+            [](double x, double) { return 1.0 / std::sqrt(1.0 - x * x); }},
+    Builtin{"acos", [](double x) { return std::acos(x); }, nullptr,
+            [](double x, double) { return -1.0 / std::sqrt(1.0 - x * x); }},
+    Builtin{"atan", [](double x) { return std::atan(x); }, nullptr, [](double x, double) { return 1.0 / (1.0 + x * x); }},
+    Builtin{"atan2", nullptr, [](double y, double x) { return std::atan2(y, x); }, nullptr, atan2_slopes},
+    Builtin{"sinh", [](double x) { return std::sinh(x); }, nullptr, [](double x, double) { return std::cosh(x); }},
+    Builtin{"cosh", [](double x) { return std::cosh(x); }, nullptr, [](double x, double) { return std::sinh(x); }},
+    Builtin{"tanh", [](double x) { return std::tanh(x); }, nullptr, [](double, double f) { return 1.0 - f * f; }},
+    Builtin{"exp", [](double x) { return std::exp(x); }, nullptr, [](double, double f) { return f; }},
+    Builtin{"log", [](double x) { return std::log(x); }, nullptr, [](double x, double) { return 1.0 / x; }},
     // ngspice spells the natural logarithm both ways; accepting ln keeps its netlists working.
-    Builtin{"ln", [](double x) { return std::log(x); }},
-    Builtin{"log10", [](double x) { return std::log10(x); }},
-    Builtin{"sqrt", [](double x) { return std::sqrt(x); }},
-    Builtin{"abs", [](double x) { return std::fabs(x); }},
-    Builtin{"min", nullptr, min_of},
-    Builtin{"max", nullptr, max_of},
-    Builtin{"pow", nullptr, [](double x, double y) { return std::pow(x, y); }},
-    Builtin{"floor", [](double x) { return std::floor(x); }},
-    Builtin{"ceil", [](double x) { return std::ceil(x); }},
-    Builtin{"int", [](double x) { return std::trunc(x); }},
-    Builtin{"sgn", sign_of},
+    Builtin{"ln", [](double x) { return std::log(x); }, nullptr, [](double x, double) { return 1.0 / x; }},
+    Builtin{"log10", [](double x) { return std::log10(x); }, nullptr,
+            [](double x, double) { return 1.0 / (x * std::numbers::ln10); }},
+    Builtin{"sqrt", [](double x) { return std::sqrt(x); }, nullptr, [](double, double f) { return 0.5 / f; }},
+    Builtin{"abs", [](double x) { return std::fabs(x); }, nullptr, [](double x, double) { return sign_of(x); }},
+    Builtin{"min", nullptr, min_of, nullptr, min_slopes},
+    Builtin{"max", nullptr, max_of, nullptr, max_slopes},
+    Builtin{"pow", nullptr, [](double x, double y) { return std::pow(x, y); }, nullptr, power_slopes},
+    Builtin{"pwr", nullptr, signed_power, nullptr, signed_power_slopes},
+    Builtin{"floor", [](double x) { return std::floor(x); }, nullptr, zero_slope},
+    Builtin{"ceil", [](double x) { return std::ceil(x); }, nullptr, zero_slope},
+    Builtin{"int", [](double x) { return std::trunc(x); }, nullptr, zero_slope},
+    Builtin{"sgn", sign_of, nullptr, zero_slope},
+    Builtin{"u", step_of, nullptr, zero_slope},
+    // d(uramp) = u, with ngspice's u(0) = 1/2.
+    Builtin{"uramp", ramp_of, nullptr, [](double x, double) { return step_of(x); }},
+    Builtin{"u2", clamp01, nullptr, [](double x, double) { return (x > 0 && x < 1) ? 1.0 : 0.0; }},
 };
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 // Internal to the expression module: the builtin function table shared by the
-// compiler (name lookup, arity) and the interpreter (evaluation).
+// compiler (name lookup, arity), the interpreter (evaluation) and the
+// gradient interpreter (exact derivatives).
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -12,6 +13,11 @@ struct Builtin {
     std::string_view name;
     double (*unary)(double) = nullptr;           // set for one-argument functions
     double (*binary)(double, double) = nullptr;  // set for two-argument functions
+    // f'(x) of a unary function, given x and f(x). Piecewise-constant
+    // functions (u, sgn, floor) have derivative 0, as ngspice differentiates them.
+    double (*unary_slope)(double x, double fx) = nullptr;
+    // The partial derivatives of a binary function: d/da and d/db at (a, b).
+    void (*binary_slopes)(double a, double b, double& da, double& db) = nullptr;
     [[nodiscard]] int arity() const { return unary != nullptr ? 1 : 2; }
 };
 

@@ -105,6 +105,10 @@ void Compiler::fold_from(std::size_t start) {
 }
 
 bool Compiler::emit_identifier(const Node& node) {
+    if (auto slot = binder_.bind_variable(node.text)) {
+        push(Code::probe, 0, *slot);
+        return true;
+    }
     if (auto value = binder_.parameter(node.text)) {
         push(Code::constant, *value);
         return true;
@@ -139,7 +143,7 @@ bool Compiler::emit_binary(const Node& node) {
     if (!code || node.children.size() != 2) return malformed(node, "operator");
     std::size_t start = ops_.size();
     if (!emit_children(node)) return false;
-    push(*code);
+    push(*code == Code::pow && binder_.spice_power() ? Code::abs_pow : *code);
     fold_from(start);
     return true;
 }
@@ -200,6 +204,11 @@ bool Compiler::emit_call(const Node& node) {
     }
     std::size_t start = ops_.size();
     if (!emit_children(node)) return false;
+    if (iequals(builtin.name, "pow") && binder_.spice_power()) {
+        push(Code::abs_pow);
+        fold_from(start);
+        return true;
+    }
     push(builtin.arity() == 1 ? Code::call1 : Code::call2, 0, *id);
     fold_from(start);
     return true;

@@ -6,18 +6,20 @@
 namespace gravelsim {
 namespace {
 
-LinearDae stamped(const Circuit& circuit, std::vector<const Element*>& sourcing) {
+LinearDae stamped(const Circuit& circuit, std::vector<const Element*>& sourcing,
+                  std::vector<const Element*>& nonlinear) {
     Stamper stamper;
     for (const auto& e : circuit.elements()) {
         e->stamp(stamper);
         if (e->has_sources()) sourcing.push_back(e.get());
+        if (e->nonlinear() != nullptr) nonlinear.push_back(e.get());
     }
     return LinearDae(circuit.unknown_count(), stamper.g_entries(), stamper.c_entries());
 }
 
 }  // namespace
 
-MnaSystem::MnaSystem(const Circuit& circuit) : circuit_(circuit), dae_(stamped(circuit, sourcing_)) {}
+MnaSystem::MnaSystem(const Circuit& circuit) : circuit_(circuit), dae_(stamped(circuit, sourcing_, nonlinear_)) {}
 
 void MnaSystem::sources(const SourceContext& ctx, std::span<double> b) const {
     std::fill(b.begin(), b.end(), 0.0);

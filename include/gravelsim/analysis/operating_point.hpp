@@ -30,4 +30,8 @@ struct HeldOperatingPoint {
 HeldOperatingPoint solve_held_operating_point(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
                                               double t);
 
+// The small-signal equations of a nonlinear network at its DC operating
+// point (with the circuit's .ic holds): G + dF_nl/dx there, and C.
+LinearDae linearised_at_operating_point(const MnaSystem& system);
+
 }  // namespace gravelsim

@@ -46,6 +46,11 @@ struct SolverOptions {
     bool max_steps_given = false;
     // More .tran output rows than this is an error before anything runs.
     std::size_t max_rows = 10'000'000;
+    // The DC Newton iteration of a nonlinear network (ngspice's names and defaults):
+    double gmin = 1e-12;  // conductance across every nonlinear junction, and gmin stepping's target
+    long itl1 = 100;      // Newton iterations before gmin stepping
+    long gmin_steps = 10; // gmin stepping: the most steps from 1e-3 down to gmin
+    long src_steps = 10;  // source stepping: steps of the first ramp
 };
 
 // .ac dec|oct|lin N FSTART FSTOP (ngspice syntax).

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "gravelsim/circuit/nonlinear_load.hpp"
 #include "gravelsim/circuit/stamp.hpp"
 #include "gravelsim/diag/source_loc.hpp"
 
@@ -73,6 +74,9 @@ public:
     [[nodiscard]] virtual const char* kind() const = 0;
 
     virtual void stamp(Stamper& stamper) const = 0;
+    // The nonlinear part of the element (nullptr for a linear element, whose
+    // stamp() says everything): evaluated at every Newton iteration.
+    [[nodiscard]] virtual const NonlinearLoad* nonlinear() const { return nullptr; }
     // Extra G entries at a DC operating point, where u(t - delay) = u(t):
     // a delay line is then an ordinary controlled source.
     virtual void stamp_dc_extra(Stamper& /*stamper*/) const {}

@@ -46,6 +46,12 @@ public:
     virtual bool is_probe(std::string_view /*name*/) const { return false; }
     // Returns a slot index for the probe value at run time; nullopt after reporting an error.
     virtual std::optional<std::size_t> bind_probe(const Node& /*call*/, Diagnostics& /*diags*/) { return std::nullopt; }
+    // A name that is a run-time variable (`time` in a B source): its slot,
+    // looked up before parameters; nullopt where the name is no variable.
+    virtual std::optional<std::size_t> bind_variable(std::string_view /*name*/) { return std::nullopt; }
+    // ngspice's behavioural-source power: x**y, x^y and pow(x, y) are |x|^y
+    // (so (-2)**3 = 8 there; pwr() keeps the sign).
+    [[nodiscard]] virtual bool spice_power() const { return false; }
 };
 
 // A compiled expression: a flat stack program, cheap to evaluate at every
@@ -54,6 +60,10 @@ class Program {
 public:
     // Evaluate with the current probe values (indexed by slot).
     [[nodiscard]] double evaluate(std::span<const double> probe_values) const;
+    // The value and its exact gradient with respect to the probe values:
+    // gradient[k] = d value / d probe_values[k] for k < gradient.size().
+    // Bit for bit the value evaluate() gives.
+    double evaluate_with_gradient(std::span<const double> probe_values, std::span<double> gradient) const;
     [[nodiscard]] bool is_constant() const { return uses_probes_ == false; }
     [[nodiscard]] const std::vector<std::size_t>& probe_slots() const { return slots_; }
 
@@ -61,6 +71,7 @@ public:
         enum class Code : unsigned char {
             constant, probe, neg, not_, add, sub, mul, div, pow, lt, le, gt, ge, eq, ne, and_, or_,
             select,  // pops c, a, b (pushed in that order): c ? a : b (both branches evaluated; no side effects exist)
+            abs_pow, // |a|^b, ngspice's power in B sources
             call1, call2
         };
         Code code;

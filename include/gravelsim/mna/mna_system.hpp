@@ -36,12 +36,18 @@ public:
     // Sorted, de-duplicated source breakpoints in (tstart, tstop).
     [[nodiscard]] std::vector<double> breakpoints(double tstart, double tstop) const;
 
+    // The elements with a nonlinear part, which the analyses evaluate at
+    // every Newton iteration; empty for a linear network (the fast path).
+    [[nodiscard]] const std::vector<const Element*>& nonlinear_elements() const { return nonlinear_; }
+    [[nodiscard]] bool is_nonlinear() const { return !nonlinear_.empty(); }
+
     [[nodiscard]] Eigen::SparseMatrix<double> g_matrix() const { return dae_.g_matrix(); }
     [[nodiscard]] Eigen::SparseMatrix<double> c_matrix() const { return dae_.c_matrix(); }
 
 private:
     const Circuit& circuit_;
     std::vector<const Element*> sourcing_;  // filled while dae_ is stamped, so declared first
+    std::vector<const Element*> nonlinear_;
     LinearDae dae_;
 };
 

@@ -16,6 +16,7 @@ std::unique_ptr<Element> build_vcvs(CardReader& reader);
 std::unique_ptr<Element> build_vccs(CardReader& reader);
 std::unique_ptr<Element> build_cccs(CardReader& reader);
 std::unique_ptr<Element> build_ccvs(CardReader& reader);
+std::unique_ptr<Element> build_behavioural_source(CardReader& reader);
 
 // Mechanical components (mechanical.cpp, body.cpp, delay_line.cpp).
 std::unique_ptr<Element> build_mass(CardReader& reader);

@@ -1,0 +1,64 @@
+#pragma once
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "gravelsim/circuit/stamp.hpp"
+
+namespace gravelsim {
+
+// The instant a nonlinear element is evaluated at: the unknowns x (one
+// Newton iterate) and the time.
+struct LoadPoint {
+    double t = 0;
+    std::span<const double> x;
+    bool operating_point = false;  // a DC operating point: x' = 0
+};
+
+// What a nonlinear element writes at each evaluation: its contributions to
+// the network's F(x, t) (added row by row) and the values of its Jacobian
+// entries dF/dx, one per entry it declared, in the order it declared them.
+// Rows and columns on ground are dropped here, so elements never test for it.
+class LoadOutput {
+public:
+    LoadOutput(std::span<double> f, std::span<double> jacobian, std::span<double> f_rate = {})
+        : f_(f), jacobian_(jacobian), f_rate_(f_rate) {}
+    void add_f(Unknown row, double value) {
+        if (row != ground) f_[static_cast<std::size_t>(row)] += value;
+    }
+    // dF_nl/dt at fixed x, for an element whose F reads the time itself
+    // (consistent starts need it); ignored when not asked for.
+    void add_f_rate(Unknown row, double value) {
+        if (row != ground && !f_rate_.empty()) f_rate_[static_cast<std::size_t>(row)] += value;
+    }
+    // The k-th declared entry (k counts the element's own declarations).
+    void set_jacobian(std::size_t k, double value) { jacobian_[k] = value; }
+
+private:
+    std::span<double> f_;
+    std::span<double> jacobian_;
+    std::span<double> f_rate_;
+};
+
+// The part of an element that the analyses evaluate at every Newton
+// iteration (DESIGN.md: "only nonlinear ones are evaluated per Newton
+// iteration"). Its constant part, if any, still goes through stamp(); the
+// equations are
+//     G x + C x' + F_nl(x, t) = B(t),
+// and the analyses own Newton: DC iterates F = B with gmin and source
+// stepping, the transient hands G + F_nl' + c_j C to IDAS as its Jacobian.
+// An element keeps no iteration state.
+class NonlinearLoad {
+public:
+    virtual ~NonlinearLoad() = default;
+    // Every (row, col) of dF_nl/dx the element will ever write, in the order
+    // load() writes them. The pattern is fixed for the run, so the sparse
+    // factorisation's symbolic analysis is done once; duplicates are allowed
+    // (their values add), ground rows and columns are dropped.
+    virtual void jacobian_pattern(std::vector<std::pair<Unknown, Unknown>>& out) const = 0;
+    // Adds F_nl(x, t) and writes the values of the declared entries (each one
+    // exactly once; exact derivatives, never finite differences).
+    virtual void load(const LoadPoint& at, LoadOutput& out) const = 0;
+};
+
+}  // namespace gravelsim

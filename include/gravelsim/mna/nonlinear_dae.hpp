@@ -1,0 +1,57 @@
+#pragma once
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gravelsim/mna/linear_dae.hpp"
+#include "gravelsim/mna/mna_system.hpp"
+
+namespace gravelsim {
+
+// The equations of a network with nonlinear elements,
+//     G x + C x' + F_nl(x, t) = B(t),
+// on one fixed compressed-column pattern: G ∪ C ∪ every entry a nonlinear
+// element declared (kept as explicit zeros), so a Jacobian
+// G + dF_nl/dx + c_j C is refilled slot by slot, and the sparse
+// factorisation's symbolic analysis is done once per run.
+// Holds the scratch of one evaluation: one instance per run, not shared.
+class NonlinearDae {
+public:
+    explicit NonlinearDae(const MnaSystem& system);
+
+    [[nodiscard]] const MnaSystem& system() const { return system_; }
+    [[nodiscard]] std::size_t size() const { return pattern_.size(); }
+    [[nodiscard]] const std::vector<int>& column_starts() const { return pattern_.column_starts(); }
+    [[nodiscard]] const std::vector<int>& row_indices() const { return pattern_.row_indices(); }
+    [[nodiscard]] std::size_t nonzeros() const { return pattern_.nonzeros(); }
+    [[nodiscard]] const std::vector<double>& differential() const { return pattern_.differential(); }
+    [[nodiscard]] const std::vector<double>& c_values() const { return pattern_.c_values(); }
+
+    // r = G x + C x' + F_nl(x, t) - scale * B(t); `scale` < 1 is DC source stepping.
+    // Throws SimulationError naming the element if its F is not finite at x.
+    void residual(const SourceContext& ctx, std::span<const double> x, std::span<const double> xdot,
+                  std::span<double> r, double scale = 1.0);
+    // The values on the pattern of G + dF_nl/dx(x, t) + cj C, after a
+    // residual() at the same (t, x) (which loaded the elements).
+    void jacobian(double cj, std::span<double> values) const;
+
+    // dr/dt at fixed x and x': dF_nl/dt - B'(t), for the algebraic rates of a consistent start.
+    void residual_rate(double t, std::span<const double> x, std::span<double> out);
+
+    // The small-signal equations at x (an operating point): G + dF_nl/dx
+    // and C as a linear DAE, what AC analysis and .modes solve.
+    [[nodiscard]] LinearDae linearised(double t, std::span<const double> x);
+
+private:
+    void load(double t, std::span<const double> x, bool operating_point);
+
+    const MnaSystem& system_;
+    LinearDae pattern_;
+    std::vector<const NonlinearLoad*> loads_;
+    std::vector<std::size_t> first_entry_;  // per load, its first entry in entry_slot_ / jacobian_
+    std::vector<int> entry_slot_;           // per declared entry, its slot on the pattern (-1: ground)
+    std::vector<double> f_;
+    std::vector<double> jacobian_;
+};
+
+}  // namespace gravelsim

@@ -1,0 +1,294 @@
+#include "newton_operating_point.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include <Eigen/SparseLU>
+#include <fmt/format.h>
+
+#include "gravelsim/analysis/simulation_error.hpp"
+#include "gravelsim/mna/nonlinear_dae.hpp"
+
+namespace gravelsim {
+namespace {
+
+// ngspice's dynamic gmin stepping starts here.
+constexpr double first_gmin = 1e-3;
+// A stage whose Newton fails is retried with the step towards the target shrunk this many times.
+constexpr int max_retreats = 8;
+
+struct Outcome {
+    bool converged = false;
+    std::vector<double> x;
+    std::vector<double> residual;
+    std::vector<double> update;  // the last Newton update
+};
+
+class NewtonSolver {
+public:
+    explicit NewtonSolver(const MnaSystem& system)
+        : system_(system), dae_(system), options_(system.circuit().analysis.options) {
+        const std::size_t n = dae_.size();
+        matrix_.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+        std::vector<Eigen::Triplet<double>> zeros;
+        for (std::size_t j = 0; j < n; ++j) {
+            for (int s = dae_.column_starts()[j]; s < dae_.column_starts()[j + 1]; ++s) {
+                zeros.emplace_back(dae_.row_indices()[static_cast<std::size_t>(s)], static_cast<int>(j), 0.0);
+            }
+            // The diagonal carries gmin stepping's conductance on node rows.
+            zeros.emplace_back(static_cast<int>(j), static_cast<int>(j), 0.0);
+        }
+        matrix_.setFromTriplets(zeros.begin(), zeros.end());
+        matrix_.makeCompressed();
+        lu_.analyzePattern(matrix_);
+        values_.assign(dae_.nonzeros(), 0.0);
+        nodes_.resize(n);
+        for (std::size_t i = 0; i < n; ++i) nodes_[i] = system.circuit().is_node(static_cast<Unknown>(i));
+    }
+
+    // Newton on F(x) + g_shunt x_nodes = scale B(t), from x.
+    Outcome iterate(double t, std::vector<double> x, double g_shunt, double scale, long max_iterations) {
+        const std::size_t n = dae_.size();
+        Outcome out;
+        out.residual.assign(n, 0.0);
+        out.update.assign(n, 0.0);
+        Eigen::VectorXd rhs(static_cast<Eigen::Index>(n));
+        for (long it = 0; it < max_iterations; ++it) {
+            if (!evaluate(t, x, g_shunt, scale, out.residual)) break;
+            fill_matrix(g_shunt);
+            lu_.factorize(matrix_);
+            if (lu_.info() != Eigen::Success) break;
+            for (std::size_t i = 0; i < n; ++i) rhs[static_cast<Eigen::Index>(i)] = -out.residual[i];
+            Eigen::VectorXd dx = lu_.solve(rhs);
+            if (!damp(t, x, dx, g_shunt, scale, out.residual)) break;
+            bool small = true;
+            std::vector<double> next(n);
+            for (std::size_t i = 0; i < n; ++i) {
+                const double d = dx[static_cast<Eigen::Index>(i)];
+                next[i] = x[i] + d;
+                out.update[i] = d;
+                const double tol = options_.reltol * std::max(std::abs(x[i]), std::abs(next[i])) + absolute_tol(i);
+                if (!(std::abs(d) <= tol)) small = false;
+            }
+            x = std::move(next);
+            // ngspice needs one iteration past a converged update on a nonlinear network.
+            if (small && it > 0) {
+                out.converged = evaluate(t, x, g_shunt, scale, out.residual);
+                if (out.converged) polish(t, x, g_shunt, scale, out.residual);
+                break;
+            }
+        }
+        out.x = std::move(x);
+        return out;
+    }
+
+    [[nodiscard]] double absolute_tol(std::size_t i) const { return nodes_[i] ? options_.vntol : options_.abstol; }
+    [[nodiscard]] const SolverOptions& options() const { return options_; }
+    [[nodiscard]] std::size_t size() const { return dae_.size(); }
+    [[nodiscard]] const MnaSystem& system() const { return system_; }
+
+private:
+    // Backtracking: a full Newton update that leaves F non-finite or
+    // larger (an exponential far past its knee: 1 A into a bare junction
+    // asks for 240 V from 0 V) is halved until it is finite and decreases
+    // the residual. Element limiting (a diode's pnjlim) comes on top of this.
+    // Where no halving decreases it, the largest finite update stands (as
+    // SPICE's undamped Newton would take it); false where none is finite.
+    bool damp(double t, const std::vector<double>& x, Eigen::VectorXd& dx, double g_shunt, double scale,
+              const std::vector<double>& r) {
+        const auto norm = [](const std::vector<double>& v) {
+            double m = 0.0;
+            for (double e : v) m = std::max(m, std::abs(e));
+            return m;
+        };
+        const double before = norm(r);
+        std::vector<double> trial(x.size()), r_trial(x.size());
+        std::optional<Eigen::VectorXd> largest_finite;
+        for (int halving = 0; halving < max_halvings; ++halving) {
+            for (std::size_t i = 0; i < x.size(); ++i) trial[i] = x[i] + dx[static_cast<Eigen::Index>(i)];
+            if (evaluate(t, trial, g_shunt, scale, r_trial)) {
+                if (norm(r_trial) <= before) return true;
+                if (!largest_finite) largest_finite = dx;
+            }
+            dx *= 0.5;
+        }
+        if (!largest_finite) return false;
+        dx = *largest_finite;
+        return true;
+    }
+    static constexpr int max_halvings = 40;
+
+    // Newton converges quadratically here: two more updates (while they
+    // shrink) take x from within the tolerances to rounding, for the cost
+    // of two solves, so the operating point AC linearises at is exact.
+    void polish(double t, std::vector<double>& x, double g_shunt, double scale, std::vector<double>& r) {
+        const std::size_t n = dae_.size();
+        Eigen::VectorXd rhs(static_cast<Eigen::Index>(n));
+        double last = std::numeric_limits<double>::infinity();
+        for (int k = 0; k < 2; ++k) {
+            fill_matrix(g_shunt);
+            lu_.factorize(matrix_);
+            if (lu_.info() != Eigen::Success) return;
+            for (std::size_t i = 0; i < n; ++i) rhs[static_cast<Eigen::Index>(i)] = -r[i];
+            Eigen::VectorXd dx = lu_.solve(rhs);
+            const double size = dx.lpNorm<Eigen::Infinity>();
+            if (!(size < last) || !dx.allFinite()) return;
+            last = size;
+            std::vector<double> next(x);
+            for (std::size_t i = 0; i < n; ++i) next[i] += dx[static_cast<Eigen::Index>(i)];
+            std::vector<double> r_next(n);
+            if (!evaluate(t, next, g_shunt, scale, r_next)) return;
+            x = std::move(next);
+            r = std::move(r_next);
+        }
+    }
+
+    // The residual with gmin stepping's shunts; false where F is not finite there.
+    bool evaluate(double t, const std::vector<double>& x, double g_shunt, double scale, std::vector<double>& r) {
+        SourceContext ctx;
+        ctx.t = t;
+        ctx.operating_point = true;
+        try {
+            dae_.residual(ctx, x, {}, r, scale);
+        } catch (const SimulationError& e) {
+            last_failure_ = e.what();
+            return false;
+        }
+        for (std::size_t i = 0; i < r.size(); ++i) {
+            if (nodes_[i]) r[i] += g_shunt * x[i];
+        }
+        return true;
+    }
+
+    void fill_matrix(double g_shunt) {
+        dae_.jacobian(0.0, values_);
+        // matrix_'s pattern is the DAE's plus the diagonal: walk both in column order.
+        const std::size_t n = dae_.size();
+        double* out = matrix_.valuePtr();
+        const int* outer = matrix_.outerIndexPtr();
+        const int* inner = matrix_.innerIndexPtr();
+        for (std::size_t j = 0; j < n; ++j) {
+            int s = dae_.column_starts()[j];
+            const int end = dae_.column_starts()[j + 1];
+            for (int k = outer[j]; k < outer[j + 1]; ++k) {
+                double v = 0.0;
+                if (s < end && dae_.row_indices()[static_cast<std::size_t>(s)] == inner[k]) {
+                    v = values_[static_cast<std::size_t>(s)];
+                    ++s;
+                }
+                if (inner[k] == static_cast<int>(j) && nodes_[j]) v += g_shunt;
+                out[k] = v;
+            }
+        }
+    }
+
+    const MnaSystem& system_;
+    NonlinearDae dae_;
+    const SolverOptions& options_;
+    Eigen::SparseMatrix<double> matrix_;
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu_;
+    std::vector<double> values_;
+    std::vector<bool> nodes_;
+
+public:
+    std::string last_failure_;
+};
+
+std::string failure_message(const NewtonSolver& solver, const Outcome& last) {
+    // The unknowns whose updates were furthest outside their tolerance.
+    const std::size_t n = solver.size();
+    std::vector<std::pair<double, std::size_t>> worst;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double tol = solver.options().reltol * std::abs(last.x.empty() ? 0.0 : last.x[i]) + solver.absolute_tol(i);
+        const double ratio = last.update.empty() ? 0.0 : std::abs(last.update[i]) / tol;
+        worst.emplace_back(std::isfinite(ratio) ? ratio : 1e300, i);
+    }
+    std::sort(worst.begin(), worst.end(), std::greater<>());
+    std::string list;
+    for (std::size_t k = 0; k < std::min<std::size_t>(3, worst.size()); ++k) {
+        const std::size_t i = worst[k].second;
+        if (k > 0) list += ", ";
+        list += fmt::format("{} = {:g} (last update {:g}, residual {:g})",
+                            solver.system().circuit().unknown_name(static_cast<Unknown>(i)),
+                            last.x.empty() ? 0.0 : last.x[i], last.update.empty() ? 0.0 : last.update[i],
+                            last.residual.empty() ? 0.0 : last.residual[i]);
+    }
+    std::string reason = solver.last_failure_.empty() ? "" : fmt::format("; {}", solver.last_failure_);
+    return fmt::format(
+        "the DC operating point did not converge: Newton ({} iterations), gmin stepping and source stepping all "
+        "failed{}; least converged: {}",
+        solver.options().itl1, reason, list);
+}
+
+// gmin stepping: converge with a large shunt, then shrink it towards
+// gmin, each stage started from the last; a failed stage retreats halfway.
+std::optional<std::vector<double>> gmin_stepping(NewtonSolver& solver, double t, std::vector<double> x,
+                                                 Outcome& last) {
+    const SolverOptions& o = solver.options();
+    double g = first_gmin;
+    Outcome stage = solver.iterate(t, x, g, 1.0, o.itl1);
+    last = stage;
+    if (!stage.converged) return std::nullopt;
+    x = stage.x;
+    double factor = 10.0;
+    long stages = 0;
+    const long max_stages = 4 * std::max<long>(o.gmin_steps, 1) * (max_retreats + 1);
+    while (g > o.gmin && stages++ < max_stages) {
+        const double next = std::max(g / factor, o.gmin);
+        stage = solver.iterate(t, x, next == o.gmin ? 0.0 : next, 1.0, o.itl1);
+        last = stage;
+        if (stage.converged) {
+            x = stage.x;
+            g = next;
+            continue;
+        }
+        factor = std::sqrt(factor);
+        if (factor < 1.0001) return std::nullopt;
+    }
+    if (g > o.gmin) return std::nullopt;
+    return x;
+}
+
+// Source stepping: the sources ramp from 0 to their values, each step
+// started from the last; a failed step is halved.
+std::optional<std::vector<double>> source_stepping(NewtonSolver& solver, double t, std::vector<double> x,
+                                                   Outcome& last) {
+    const SolverOptions& o = solver.options();
+    double scale = 0.0;
+    double step = 1.0 / static_cast<double>(std::max<long>(o.src_steps, 1));
+    Outcome stage = solver.iterate(t, x, 0.0, 0.0, o.itl1);
+    last = stage;
+    if (!stage.converged) return std::nullopt;
+    x = stage.x;
+    int halvings = 0;
+    while (scale < 1.0) {
+        const double next = std::min(1.0, scale + step);
+        stage = solver.iterate(t, x, 0.0, next, o.itl1);
+        last = stage;
+        if (stage.converged) {
+            x = stage.x;
+            scale = next;
+            step = std::min(step * 1.5, 1.0);
+            continue;
+        }
+        step /= 2;
+        if (++halvings > 30) return std::nullopt;
+    }
+    return x;
+}
+
+}  // namespace
+
+std::vector<double> solve_newton_operating_point(const MnaSystem& system, double t, std::vector<double> guess) {
+    NewtonSolver solver(system);
+    guess.resize(solver.size(), 0.0);
+    Outcome last = solver.iterate(t, guess, 0.0, 1.0, solver.options().itl1);
+    if (last.converged) return last.x;
+    if (auto x = gmin_stepping(solver, t, guess, last)) return *x;
+    if (auto x = source_stepping(solver, t, std::vector<double>(solver.size(), 0.0), last)) return *x;
+    throw SimulationError(failure_message(solver, last));
+}
+
+}  // namespace gravelsim

@@ -1,0 +1,19 @@
+#pragma once
+// Internal to the analyses: the DC operating point of a nonlinear network.
+#include <vector>
+
+#include "gravelsim/mna/mna_system.hpp"
+
+namespace gravelsim {
+
+// F(x) = B(t) with x' = 0 by Newton's method, in ngspice's order: plain
+// Newton from `guess` (itl1 iterations), then gmin stepping (a conductance
+// from every node to ground, from 1e-3 down to .options gmin, each stage
+// started from the last), then source stepping (B scaled from 0 to 1).
+// Converged when every Newton update is within reltol of the unknown plus
+// vntol (voltages) or abstol (currents), as in ngspice.
+// Throws SimulationError naming the unknowns that did not converge and
+// their last residuals.
+std::vector<double> solve_newton_operating_point(const MnaSystem& system, double t, std::vector<double> guess);
+
+}  // namespace gravelsim

@@ -1,0 +1,415 @@
+// The transient of a network with nonlinear elements: IDAS integrates the
+// MNA equations G x + C x' + F_nl(x, t) = B(t) themselves, with the exact
+// Jacobian G + dF_nl/dx + c_j C on the NonlinearDae's fixed pattern (dense
+// for small networks, KLU above), started from the Newton operating point
+// and restarted at every source corner. The structural analysis of the
+// linear path (transient_form) is not applied: a network must be index 1
+// as written (no capacitor loop through voltage sources, no inductor cutset
+// of current sources).
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numeric>
+
+#include <Eigen/SparseLU>
+#include <fmt/format.h>
+#include <idas/idas.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "gravelsim/analysis/simulation_error.hpp"
+#include "gravelsim/analysis/stop_request.hpp"
+#include "gravelsim/mna/nonlinear_dae.hpp"
+#include "gravelsim/sundials/handles.hpp"
+#include "transient_runs.hpp"
+#include "transient_support.hpp"
+
+namespace gravelsim {
+namespace {
+
+using sundials::check;
+
+// As on the linear path (ida_transient.cpp): IDA's rtol is reltol * 1e-4.
+constexpr double ida_rtol_per_reltol = 1e-4;
+// Dense LU below this many unknowns, KLU above.
+constexpr std::size_t dense_size_limit = 60;
+
+struct CallbackState {
+    NonlinearDae& dae;
+    const Circuit& circuit;
+    std::vector<double> scratch;  // a residual the Jacobian callback evaluates to load the elements
+    std::vector<double> values;   // Jacobian values on the pattern
+    std::vector<sunindextype> sparse_starts;
+    std::vector<sunindextype> sparse_rows;
+    std::string failure;
+    std::string ida_message;
+};
+
+SourceContext at_time(double t) {
+    SourceContext ctx;
+    ctx.t = t;
+    return ctx;
+}
+
+// No-throw trampolines: a non-finite element value is recoverable (IDAS
+// retries with a shorter step), anything else ends the run.
+int residual_callback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* user) noexcept {
+    auto* state = static_cast<CallbackState*>(user);
+    const auto n = state->dae.size();
+    try {
+        state->dae.residual(at_time(t), {N_VGetArrayPointer(y), n}, {N_VGetArrayPointer(yp), n},
+                            {N_VGetArrayPointer(r), n});
+        return 0;
+    } catch (const SimulationError& e) {
+        state->failure = e.what();
+        return 1;
+    } catch (const std::exception& e) {
+        state->failure = e.what();
+    } catch (...) {
+        state->failure = "unknown exception in the residual";
+    }
+    return -1;
+}
+
+int quadrature_callback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector q, void* user) noexcept {
+    auto* state = static_cast<CallbackState*>(user);
+    try {
+        const auto n = state->dae.size();
+        SolutionView view{t, {N_VGetArrayPointer(y), n}, {N_VGetArrayPointer(yp), n}, {}};
+        const auto& integrands = state->circuit.integrands;
+        double* out = N_VGetArrayPointer(q);
+        for (std::size_t i = 0; i < integrands.size(); ++i) out[i] = integrands[i]->value(view, at_time(t));
+        return 0;
+    } catch (const std::exception& e) {
+        state->failure = e.what();
+    } catch (...) {
+        state->failure = "unknown exception in a quadrature";
+    }
+    return -1;
+}
+
+// Loads the elements at (t, y) and fills G + dF_nl/dx + cj C.
+bool load_jacobian(CallbackState& state, sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp) {
+    const auto n = state.dae.size();
+    try {
+        state.dae.residual(at_time(t), {N_VGetArrayPointer(y), n}, {N_VGetArrayPointer(yp), n}, state.scratch);
+    } catch (const std::exception& e) {
+        state.failure = e.what();
+        return false;
+    }
+    state.dae.jacobian(cj, state.values);
+    return true;
+}
+
+int dense_jacobian_callback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector, SUNMatrix jac,
+                            void* user, N_Vector, N_Vector, N_Vector) noexcept {
+    auto* state = static_cast<CallbackState*>(user);
+    if (!load_jacobian(*state, t, cj, y, yp)) return 1;
+    const NonlinearDae& dae = state->dae;
+    SUNMatZero(jac);
+    for (std::size_t j = 0; j < dae.size(); ++j) {
+        sunrealtype* column = SUNDenseMatrix_Column(jac, static_cast<sunindextype>(j));
+        for (int s = dae.column_starts()[j]; s < dae.column_starts()[j + 1]; ++s) {
+            const auto slot = static_cast<std::size_t>(s);
+            column[dae.row_indices()[slot]] = state->values[slot];
+        }
+    }
+    return 0;
+}
+
+int sparse_jacobian_callback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector, SUNMatrix jac,
+                             void* user, N_Vector, N_Vector, N_Vector) noexcept {
+    auto* state = static_cast<CallbackState*>(user);
+    if (!load_jacobian(*state, t, cj, y, yp)) return 1;
+    std::copy(state->sparse_starts.begin(), state->sparse_starts.end(), SUNSparseMatrix_IndexPointers(jac));
+    std::copy(state->sparse_rows.begin(), state->sparse_rows.end(), SUNSparseMatrix_IndexValues(jac));
+    std::copy(state->values.begin(), state->values.end(), SUNSparseMatrix_Data(jac));
+    return 0;
+}
+
+void error_handler(int, const char* module, const char* function, char* message, void* user) noexcept {
+    auto* state = static_cast<CallbackState*>(user);
+    state->ida_message = fmt::format("{} in {}: {}", module, function, message);
+}
+
+class NonlinearRun {
+public:
+    NonlinearRun(const MnaSystem& system, const AnalysisSpec& spec)
+        : sys_(system), spec_(spec), tran_(*spec.tran), dae_(system), n_(dae_.size()),
+          quadratures_(system.circuit().integrands.size()), y_(n_, ctx_), yp_(n_, ctx_), out_(n_, ctx_),
+          out_rate_(n_, ctx_), id_(n_, ctx_), atol_(n_, ctx_), q_(std::max<std::size_t>(quadratures_, 1), ctx_),
+          q_out_(std::max<std::size_t>(quadratures_, 1), ctx_), ida_(ctx_),
+          state_{dae_, system.circuit(), std::vector<double>(n_), std::vector<double>(dae_.nonzeros()), {}, {}, {}, {}} {}
+
+    TransientStats execute(const TransientStart& start, TransientSink& sink, const StopRequest* stop) {
+        if (tran_.uic) {
+            throw SimulationError(
+                "'.tran ... uic' in a network with nonlinear elements (B sources) is not supported yet: it needs a "
+                "consistent start from the given values; start from the operating point instead");
+        }
+        grid_ = output_grid(tran_);
+        breakpoints_ = sys_.breakpoints(0.0, tran_.tstop);
+        std::copy(start.x.begin(), start.x.end(), y_.data().begin());
+        std::fill(yp_.data().begin(), yp_.data().end(), 0.0);
+        std::copy(dae_.differential().begin(), dae_.differential().end(), id_.data().begin());
+
+        void* mem = ida_.get();
+        check(IDASetErrHandlerFn(mem, error_handler, &state_), "IDASetErrHandlerFn");
+        check(IDAInit(mem, residual_callback, 0.0, y_.get(), yp_.get()), "IDAInit");
+        check(IDASetUserData(mem, &state_), "IDASetUserData");
+        const double rtol = spec_.options.reltol * ida_rtol_per_reltol;
+        auto atol = atol_.data();
+        for (std::size_t i = 0; i < n_; ++i)
+            atol[i] = sys_.circuit().is_node(static_cast<Unknown>(i)) ? spec_.options.vntol : spec_.options.abstol;
+        check(IDASVtolerances(mem, rtol, atol_.get()), "IDASVtolerances");
+        check(IDASetId(mem, id_.get()), "IDASetId");
+        make_linear_solver();
+        check(IDASetLinearSolver(mem, solver_->get(), matrix_->get()), "IDASetLinearSolver");
+        check(IDASetJacFn(mem, dense_ ? dense_jacobian_callback : sparse_jacobian_callback), "IDASetJacFn");
+        max_steps_ = step_budget(sys_, spec_, grid_.size(), breakpoints_.size());
+        check(IDASetMaxNumSteps(mem, max_steps_), "IDASetMaxNumSteps");
+        if (tran_.tmax) check(IDASetMaxStep(mem, *tran_.tmax), "IDASetMaxStep");
+        if (quadratures_ > 0) {
+            check(IDAQuadInit(mem, quadrature_callback, q_.get()), "IDAQuadInit");
+            check(IDAQuadSStolerances(mem, rtol, 1e-3 * spec_.options.vntol), "IDAQuadSStolerances");
+            check(IDASetQuadErrCon(mem, SUNTRUE), "IDASetQuadErrCon");
+        }
+        std::size_t next_break = 0;
+        set_stop(0.0, next_break);
+        make_consistent(0.0);
+        set_stop(0.0, next_break);
+        throw_if_stopped(stop, 0.0);
+        while (next_row_ < grid_.size() && grid_[next_row_] <= 0.0) emit(sink, 0.0, y_.data(), yp_.data(), 0.0);
+
+        long steps_taken = 0;
+        while (next_row_ < grid_.size()) {
+            double reached = 0.0;
+            const int flag = IDASolve(mem, tran_.tstop, &reached, y_.get(), yp_.get(), IDA_ONE_STEP);
+            if (flag < 0) fail(flag, "IDASolve");
+            const bool corner = flag == IDA_TSTOP_RETURN;
+            const double last_row = corner ? reached + corner_tolerance(tran_.tstop) : reached;
+            while (next_row_ < grid_.size() && grid_[next_row_] <= last_row) emit_interpolated(sink, grid_[next_row_], reached);
+            if (++steps_taken > max_steps_) {
+                std::string reason = fmt::format("it needs more than {} steps ({})", max_steps_,
+                                                 spec_.options.max_steps_given ? ".options maxsteps"
+                                                                               : "the run's step budget; .options maxsteps raises it");
+                throw SimulationError(fmt::format("transient analysis stopped at t = {:.9g} s: {}", reached, reason),
+                                      reached, reason);
+            }
+            throw_if_stopped(stop, reached);
+            if (corner && next_row_ < grid_.size()) {
+                // A source corner: restart at low order from a consistent state, the kink not smeared.
+                accumulate_stats();
+                while (next_break < breakpoints_.size() &&
+                       breakpoints_[next_break] <= reached + corner_tolerance(tran_.tstop))
+                    ++next_break;
+                check(IDAReInit(mem, reached, y_.get(), yp_.get()), "IDAReInit");
+                if (quadratures_ > 0) {
+                    double tq = 0.0;
+                    check(IDAGetQuad(mem, &tq, q_.get()), "IDAGetQuad");
+                    check(IDAQuadReInit(mem, q_.get()), "IDAQuadReInit");
+                }
+                if (!dense_) {
+                    // A fresh numeric factorisation after the restart: KLU's refactor reuses old pivots.
+                    check(SUNLinSol_KLUReInit(solver_->get(), matrix_->get(),
+                                              static_cast<sunindextype>(std::max<std::size_t>(dae_.nonzeros(), 1)),
+                                              SUNKLU_REINIT_PARTIAL),
+                          "SUNLinSol_KLUReInit");
+                }
+                make_consistent(reached);
+                set_stop(reached, next_break);
+            }
+        }
+        accumulate_stats();
+        return stats_;
+    }
+
+private:
+    void make_linear_solver() {
+        const auto n = static_cast<sunindextype>(n_);
+        dense_ = spec_.options.solver == SolverChoice::dense ||
+                 (spec_.options.solver == SolverChoice::automatic && n_ <= dense_size_limit);
+        if (dense_) {
+            matrix_ = std::make_unique<sundials::Matrix>(SUNDenseMatrix(n, n, ctx_.get()));
+            solver_ = std::make_unique<sundials::LinearSolver>(SUNLinSol_Dense(y_.get(), matrix_->get(), ctx_.get()));
+            stats_.linear_solver = "dense";
+            return;
+        }
+        const auto nnz = static_cast<sunindextype>(std::max<std::size_t>(dae_.nonzeros(), 1));
+        matrix_ = std::make_unique<sundials::Matrix>(SUNSparseMatrix(n, n, nnz, CSC_MAT, ctx_.get()));
+        state_.sparse_starts.assign(dae_.column_starts().begin(), dae_.column_starts().end());
+        state_.sparse_rows.assign(dae_.row_indices().begin(), dae_.row_indices().end());
+        solver_ = std::make_unique<sundials::LinearSolver>(SUNLinSol_KLU(y_.get(), matrix_->get(), ctx_.get()));
+        stats_.linear_solver = "klu";
+    }
+
+    // The operating point with x' = 0 satisfies the equations at t = 0,
+    // and the state a step reaches a corner with satisfies them there (the
+    // sources are continuous; only their slopes change), so a start needs no
+    // IDACalcIC: only the algebraic unknowns' rates, which the error test's
+    // predictor reads (a 1 kHz source behind a resistor would otherwise
+    // fail its first steps), are made those of the sources.
+    void make_consistent(double t) {
+        if (algebraic_rates(t)) {
+            check(IDAReInit(ida_.get(), t, y_.get(), yp_.get()), "IDAReInit");
+            return;
+        }
+        structure_hint_ =
+            "; the start's algebraic equations did not determine the algebraic unknowns' rates (if a capacitor is "
+            "across voltage sources, or an inductor in series with current sources, the network is index 2, which "
+            "the nonlinear path does not reduce yet)";
+    }
+
+    // The algebraic rows differentiated in time, (G + dF/dx) x' = -dr/dt,
+    // solved for the algebraic unknowns' rates given the states'. False
+    // where the algebraic block is not square and regular (then IDA's own
+    // start stands).
+    bool algebraic_rates(double t) {
+        std::vector<int> column_index(n_, -1), row_index(n_, -1);
+        std::vector<bool> row_has_c(n_, false);
+        const auto& starts = dae_.column_starts();
+        const auto& rows = dae_.row_indices();
+        for (std::size_t j = 0; j < n_; ++j)
+            for (int s = starts[j]; s < starts[j + 1]; ++s)
+                if (dae_.c_values()[static_cast<std::size_t>(s)] != 0.0) row_has_c[static_cast<std::size_t>(rows[static_cast<std::size_t>(s)])] = true;
+        int columns = 0, equations = 0;
+        for (std::size_t i = 0; i < n_; ++i) {
+            if (dae_.differential()[i] == 0.0) column_index[i] = columns++;
+            if (!row_has_c[i]) row_index[i] = equations++;
+        }
+        if (columns == 0 || columns != equations) return false;
+        std::vector<double> rate(n_);
+        dae_.residual_rate(t, y_.data(), rate);
+        dae_.jacobian(0.0, state_.values);
+        std::vector<double> rhs(static_cast<std::size_t>(columns), 0.0);
+        for (std::size_t i = 0; i < n_; ++i)
+            if (row_index[i] >= 0) rhs[static_cast<std::size_t>(row_index[i])] = -rate[i];
+        std::vector<Eigen::Triplet<double>> entries;
+        auto yp = yp_.data();
+        for (std::size_t j = 0; j < n_; ++j) {
+            for (int s = starts[j]; s < starts[j + 1]; ++s) {
+                const auto slot = static_cast<std::size_t>(s);
+                const int r = row_index[static_cast<std::size_t>(rows[slot])];
+                if (r < 0) continue;
+                if (column_index[j] >= 0) entries.emplace_back(r, column_index[j], state_.values[slot]);
+                else rhs[static_cast<std::size_t>(r)] -= state_.values[slot] * yp[j];
+            }
+        }
+        Eigen::SparseMatrix<double> a(columns, columns);
+        a.setFromTriplets(entries.begin(), entries.end());
+        Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+        lu.compute(a);
+        if (lu.info() != Eigen::Success) return false;
+        Eigen::VectorXd solution = lu.solve(Eigen::Map<Eigen::VectorXd>(rhs.data(), columns));
+        if (lu.info() != Eigen::Success || !solution.allFinite()) return false;
+        for (std::size_t j = 0; j < n_; ++j)
+            if (column_index[j] >= 0) yp[j] = solution[column_index[j]];
+        return true;
+    }
+
+    void set_stop(double t, std::size_t next_break) {
+        const double stop = next_break < breakpoints_.size() ? breakpoints_[next_break] : tran_.tstop;
+        if (stop > t) check(IDASetStopTime(ida_.get(), stop), "IDASetStopTime");
+    }
+
+    void emit(TransientSink& sink, double t, std::span<const double> x, std::span<const double> xdot,
+              double /*reached*/) {
+        std::span<const double> integrals(q_.data().data(), quadratures_);
+        SolutionView view{t, x, sink.needs_rates() ? xdot : std::span<const double>{}, integrals};
+        sink.row(view, at_time(t));
+        ++next_row_;
+        ++stats_.rows;
+    }
+
+    void emit_interpolated(TransientSink& sink, double t, double reached) {
+        const double at = std::min(t, reached);
+        check(IDAGetDky(ida_.get(), at, 0, out_.get()), "IDAGetDky");
+        std::span<const double> rates;
+        if (sink.needs_rates()) {
+            check(IDAGetDky(ida_.get(), at, 1, out_rate_.get()), "IDAGetDky");
+            rates = out_rate_.data();
+        }
+        std::span<const double> integrals;
+        if (quadratures_ > 0) {
+            check(IDAGetQuadDky(ida_.get(), at, 0, q_out_.get()), "IDAGetQuadDky");
+            integrals = std::span<const double>(q_out_.data().data(), quadratures_);
+        }
+        SolutionView view{t, out_.data(), rates, integrals};
+        sink.row(view, at_time(t));
+        ++next_row_;
+        ++stats_.rows;
+    }
+
+    void accumulate_stats() {
+        long v = 0;
+        if (IDAGetNumSteps(ida_.get(), &v) >= 0) stats_.steps += v;
+        if (IDAGetNumResEvals(ida_.get(), &v) >= 0) stats_.residual_evaluations += v;
+        if (IDAGetNumJacEvals(ida_.get(), &v) >= 0) stats_.jacobian_evaluations += v;
+        if (IDAGetNumErrTestFails(ida_.get(), &v) >= 0) stats_.error_test_failures += v;
+        if (IDAGetNumNonlinSolvConvFails(ida_.get(), &v) >= 0) stats_.nonlinear_failures += v;
+    }
+
+    static std::string flag_name(int flag) {
+        const char* name = IDAGetReturnFlagName(flag);
+        std::string text = name != nullptr ? name : "unknown";
+        std::free(const_cast<char*>(name));
+        return text;
+    }
+
+    [[noreturn]] void fail(int flag, const char* call) {
+        double t = 0.0;
+        IDAGetCurrentTime(ida_.get(), &t);
+        std::string detail = !state_.failure.empty() ? state_.failure : state_.ida_message;
+        std::string cause = fmt::format("{} returned {}{}{}; {}{}", call, flag_name(flag), detail.empty() ? "" : " (",
+                                        detail.empty() ? "" : detail + ")", worst_unknowns(), structure_hint_);
+        throw SimulationError(fmt::format("transient analysis failed at t = {:.9g} s: {}", t, cause), t, cause);
+    }
+
+    std::string worst_unknowns() {
+        sundials::Vector weights(n_, ctx_), errors(n_, ctx_);
+        if (IDAGetErrWeights(ida_.get(), weights.get()) < 0 || IDAGetEstLocalErrors(ida_.get(), errors.get()) < 0)
+            return "no error estimates available";
+        std::vector<std::size_t> order(n_);
+        std::iota(order.begin(), order.end(), 0);
+        auto w = weights.data();
+        auto e = errors.data();
+        auto score = [&](std::size_t i) { return std::abs(w[i] * e[i]); };
+        std::sort(order.begin(), order.end(), [&](auto a, auto b) { return score(a) > score(b); });
+        std::string names;
+        for (std::size_t k = 0; k < std::min<std::size_t>(3, n_); ++k)
+            names += (k ? ", " : "") + sys_.circuit().unknown_name(static_cast<Unknown>(order[k]));
+        return "largest local errors in " + names;
+    }
+
+    const MnaSystem& sys_;
+    const AnalysisSpec& spec_;
+    const TranSpec& tran_;
+    NonlinearDae dae_;
+    std::size_t n_;
+    std::size_t quadratures_;
+    sundials::Context ctx_;
+    sundials::Vector y_, yp_, out_, out_rate_, id_, atol_, q_, q_out_;
+    sundials::IdaMemory ida_;
+    CallbackState state_;
+    std::unique_ptr<sundials::Matrix> matrix_;
+    std::unique_ptr<sundials::LinearSolver> solver_;
+    bool dense_ = true;
+    std::vector<double> grid_;
+    std::vector<double> breakpoints_;
+    std::size_t next_row_ = 0;
+    long max_steps_ = 0;
+    std::string structure_hint_;  // why a start could not be made fully consistent
+    TransientStats stats_;
+};
+
+}  // namespace
+
+TransientStats integrate_nonlinear(const MnaSystem& system, const AnalysisSpec& spec, const TransientStart& start,
+                                   TransientSink& sink, const StopRequest* stop) {
+    NonlinearRun run(system, spec);
+    return run.execute(start, sink, stop);
+}
+
+}  // namespace gravelsim

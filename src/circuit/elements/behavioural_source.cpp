@@ -1,0 +1,258 @@
+// B: the behavioural source of ngspice,
+//   Bname n+ n- I={expr}   a current from n+ through the source to n-,
+//   Bname n+ n- V={expr}   v(n+) - v(n-) = expr, with its own branch current,
+// where expr may read v(node), v(a,b), i(element) (a branch current: V, L,
+// E, H or a V-form B) and `time`. The compiled expression's exact gradient
+// (expr::Program::evaluate_with_gradient) is the element's Jacobian.
+#include <algorithm>
+#include <array>
+
+#include <fmt/format.h>
+
+#include "builders.hpp"
+#include "gravelsim/util/suggest.hpp"
+
+namespace gravelsim::elements {
+namespace {
+
+// What one probe slot of the expression reads.
+struct Slot {
+    enum class Kind { voltage, branch_current, time };
+    Kind kind = Kind::voltage;
+    Unknown a = ground, b = ground;  // voltage: v(a) - v(b); branch_current: a, once resolved
+    std::string element;             // branch_current: the flattened element name
+    SourceLoc loc;
+};
+
+// Binds v(), i() and `time` to slots of the element, parameters to the card's scope.
+class ProbeBinder final : public expr::Binder {
+public:
+    ProbeBinder(CardReader& reader, std::vector<Slot>& slots) : reader_(reader), slots_(slots) {}
+
+    std::optional<double> parameter(std::string_view name) const override {
+        return reader_.context().parameters().parameter(name);
+    }
+    std::vector<std::string> parameter_names() const override {
+        auto names = reader_.context().parameters().parameter_names();
+        names.emplace_back("time");
+        return names;
+    }
+    bool is_probe(std::string_view name) const override { return iequals(name, "v") || iequals(name, "i"); }
+    bool spice_power() const override { return true; }
+    std::optional<std::size_t> bind_variable(std::string_view name) override {
+        if (!iequals(name, "time")) return std::nullopt;
+        return add(Slot{Slot::Kind::time, ground, ground, {}, {}});
+    }
+    std::optional<std::size_t> bind_probe(const expr::Node& call, Diagnostics& diags) override {
+        auto arg = [&](std::size_t i) {
+            const auto& c = *call.children[i];
+            return netlist::Value{c.raw.empty() ? c.text : c.raw, c.loc, false};
+        };
+        if (iequals(call.text, "v") && (call.children.size() == 1 || call.children.size() == 2)) {
+            Slot s;
+            s.a = reader_.context().node(arg(0));
+            if (call.children.size() == 2) s.b = reader_.context().node(arg(1));
+            s.loc = call.loc;
+            return add(s);
+        }
+        if (iequals(call.text, "i") && call.children.size() == 1) {
+            Slot s;
+            s.kind = Slot::Kind::branch_current;
+            s.element = reader_.context().qualified(arg(0).text);
+            s.loc = call.children[0]->loc;
+            return add(s);
+        }
+        diags.error(call.loc, fmt::format("{}: {}() takes {}", reader_.name(), call.text,
+                                          iequals(call.text, "v") ? "one node or two, v(node) or v(a,b)"
+                                                                  : "one element name, i(vsource)"));
+        return std::nullopt;
+    }
+
+private:
+    std::size_t add(const Slot& s) {
+        // One slot per distinct quantity, so the gradient has one entry for it.
+        for (std::size_t k = 0; k < slots_.size(); ++k) {
+            const Slot& o = slots_[k];
+            if (o.kind == s.kind && o.a == s.a && o.b == s.b && o.element == s.element) return k;
+        }
+        slots_.push_back(s);
+        return slots_.size() - 1;
+    }
+
+    CardReader& reader_;
+    std::vector<Slot>& slots_;
+};
+
+class BehaviouralSource final : public Element, private NonlinearLoad {
+public:
+    enum class Output { current, voltage };
+
+    BehaviouralSource(std::string name, SourceLoc loc, Output output, Unknown a, Unknown b, Unknown branch,
+                      expr::Program program, std::vector<Slot> slots)
+        : Element(std::move(name), loc), output_(output), a_(a), b_(b), k_(branch), program_(std::move(program)),
+          slots_(std::move(slots)) {}
+
+    const char* kind() const override { return "behavioural source"; }
+
+    void resolve(const Circuit& circuit, Diagnostics& diags) override {
+        for (Slot& s : slots_) {
+            if (s.kind != Slot::Kind::branch_current) continue;
+            const Element* e = circuit.find_element(s.element);
+            if (e == nullptr || !e->branch()) {
+                std::vector<std::string> candidates;
+                for (const auto& other : circuit.elements())
+                    if (other->branch()) candidates.push_back(other->name());
+                diags.error(s.loc, e == nullptr
+                                       ? fmt::format("{}: unknown element '{}' in i(){}", name(), s.element,
+                                                     did_you_mean(s.element, candidates))
+                                       : fmt::format("{}: '{}' is a {}, which has no branch current; i() in a B "
+                                                     "source reads V, L, E, H or V-form B elements",
+                                                     name(), s.element, e->kind()));
+                continue;
+            }
+            s.a = *e->branch();
+        }
+    }
+
+    void stamp(Stamper& s) const override {
+        if (output_ == Output::voltage) s.branch_incidence(k_, a_, b_);
+    }
+    const NonlinearLoad* nonlinear() const override { return this; }
+
+    void describe_topology(TopologyGraph& g) const override {
+        if (output_ == Output::voltage) {
+            g.dc_path(a_, b_, *this);
+            g.voltage_constraint(a_, b_, *this);
+        } else if (std::all_of(slots_.begin(), slots_.end(), [](const Slot& s) { return s.kind == Slot::Kind::time; })) {
+            g.touches(a_, *this);  // a current source, a function of time only
+            g.touches(b_, *this);
+        } else {
+            // A current that depends on voltages conducts, as a nonlinear
+            // resistor or transconductance would: whether it determines its
+            // nodes at DC depends on its values, which is Newton's to find
+            // out (an undetermined node then fails to converge, by name).
+            g.dc_path(a_, b_, *this);
+            for (const Slot& s : slots_) {
+                if (s.kind != Slot::Kind::voltage) continue;
+                g.dc_path(s.a, a_, *this);
+                g.dc_path(s.b, a_, *this);
+            }
+        }
+        for (const Slot& s : slots_) {
+            if (s.kind == Slot::Kind::voltage) {
+                g.touches(s.a, *this);
+                g.touches(s.b, *this);
+            }
+        }
+    }
+
+    std::optional<double> current(const SolutionView& s, const SourceContext& ctx) const override {
+        if (output_ == Output::voltage) return s.value(k_);
+        std::vector<double> values(slots_.size());
+        fill_values(ctx.t, s.x, values);
+        return program_.evaluate(values);
+    }
+    std::pair<Unknown, Unknown> terminals() const override { return {a_, b_}; }
+    std::optional<Unknown> branch() const override {
+        if (output_ == Output::voltage) return k_;
+        return std::nullopt;
+    }
+
+private:
+    void fill_values(double t, std::span<const double> x, std::span<double> values) const {
+        auto at = [&](Unknown u) { return u == ground ? 0.0 : x[static_cast<std::size_t>(u)]; };
+        for (std::size_t k = 0; k < slots_.size(); ++k) {
+            const Slot& s = slots_[k];
+            switch (s.kind) {
+                case Slot::Kind::voltage: values[k] = at(s.a) - at(s.b); break;
+                case Slot::Kind::branch_current: values[k] = at(s.a); break;
+                case Slot::Kind::time: values[k] = t; break;
+            }
+        }
+    }
+
+    // The rows this element's F touches, with their sign: the I form adds
+    // its current to KCL at n+ and takes it from n-; the V form's branch row
+    // is v(n+) - v(n-) - expr = 0.
+    std::vector<std::pair<Unknown, double>> rows() const {
+        if (output_ == Output::voltage) return {{k_, -1.0}};
+        return {{a_, 1.0}, {b_, -1.0}};
+    }
+
+    // Per row, per slot, the columns the slot reads with their signs.
+    static std::vector<std::pair<Unknown, double>> columns_of(const Slot& s) {
+        switch (s.kind) {
+            case Slot::Kind::voltage: return {{s.a, 1.0}, {s.b, -1.0}};
+            case Slot::Kind::branch_current: return {{s.a, 1.0}};
+            case Slot::Kind::time: return {};
+        }
+        return {};
+    }
+
+    void jacobian_pattern(std::vector<std::pair<Unknown, Unknown>>& out) const override {
+        for (const auto& [row, sign] : rows()) {
+            for (const Slot& s : slots_) {
+                for (const auto& [col, c] : columns_of(s)) out.emplace_back(row, col);
+            }
+        }
+    }
+
+    void load(const LoadPoint& at, LoadOutput& out) const override {
+        constexpr std::size_t kInline = 16;
+        std::array<double, 2 * kInline> inline_storage{};
+        std::vector<double> heap;
+        double* storage = inline_storage.data();
+        if (slots_.size() > kInline) {
+            heap.resize(2 * slots_.size());
+            storage = heap.data();
+        }
+        std::span<double> values(storage, slots_.size());
+        std::span<double> gradient(storage + slots_.size(), slots_.size());
+        fill_values(at.t, at.x, values);
+        const double f = program_.evaluate_with_gradient(values, gradient);
+        std::size_t k = 0;
+        for (const auto& [row, sign] : rows()) {
+            out.add_f(row, sign * f);
+            for (std::size_t j = 0; j < slots_.size(); ++j) {
+                if (slots_[j].kind == Slot::Kind::time) out.add_f_rate(row, sign * gradient[j]);
+                for (const auto& [col, c] : columns_of(slots_[j])) out.set_jacobian(k++, sign * c * gradient[j]);
+            }
+        }
+    }
+
+    Output output_;
+    Unknown a_, b_, k_;
+    expr::Program program_;
+    std::vector<Slot> slots_;
+};
+
+}  // namespace
+
+std::unique_ptr<Element> build_behavioural_source(CardReader& reader) {
+    auto a = reader.next_node("positive node");
+    auto b = reader.next_node("negative node");
+    const netlist::Value* current = reader.option_text("i");
+    const netlist::Value* voltage = reader.option_text("v");
+    bool clean = reader.finish({"i", "v"});
+    if (!a || !b || !clean) return nullptr;
+    if ((current == nullptr) == (voltage == nullptr)) {
+        reader.error(current != nullptr ? voltage->loc : reader.loc(),
+                     fmt::format("{}: a B source takes exactly one of I={{expr}} and V={{expr}}", reader.name()));
+        return nullptr;
+    }
+    const netlist::Value& text = current != nullptr ? *current : *voltage;
+    expr::NodePtr tree = expr::parse(text.text, text.loc, reader.context().diags());
+    if (!tree) return nullptr;
+    std::vector<Slot> slots;
+    ProbeBinder binder(reader, slots);
+    auto program = expr::compile(*tree, binder, reader.context().diags());
+    if (!program) return nullptr;
+    std::string name = reader.context().qualified(reader.name());
+    const auto output = current != nullptr ? BehaviouralSource::Output::current : BehaviouralSource::Output::voltage;
+    Unknown branch = ground;
+    if (output == BehaviouralSource::Output::voltage) branch = reader.context().circuit().add_branch("i(" + name + ")");
+    return std::make_unique<BehaviouralSource>(std::move(name), reader.loc(), output, *a, *b, branch,
+                                               std::move(*program), std::move(slots));
+}
+
+}  // namespace gravelsim::elements

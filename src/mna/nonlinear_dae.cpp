@@ -1,0 +1,151 @@
+#include "gravelsim/mna/nonlinear_dae.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "gravelsim/analysis/simulation_error.hpp"
+
+namespace gravelsim {
+namespace {
+
+std::vector<std::pair<Unknown, Unknown>> declared_entries(const NonlinearLoad& load) {
+    std::vector<std::pair<Unknown, Unknown>> entries;
+    load.jacobian_pattern(entries);
+    return entries;
+}
+
+LinearDae with_nonlinear_pattern(const MnaSystem& system) {
+    std::vector<MatrixEntry> g;
+    std::vector<MatrixEntry> c;
+    const LinearDae& linear = system.dae();
+    for (std::size_t j = 0; j < linear.size(); ++j) {
+        for (int s = linear.column_starts()[j]; s < linear.column_starts()[j + 1]; ++s) {
+            const auto slot = static_cast<std::size_t>(s);
+            const int row = linear.row_indices()[slot];
+            g.push_back({row, static_cast<int>(j), linear.g_values()[slot]});
+            if (linear.c_values()[slot] != 0.0) c.push_back({row, static_cast<int>(j), linear.c_values()[slot]});
+        }
+    }
+    for (const Element* e : system.nonlinear_elements()) {
+        for (const auto& [row, col] : declared_entries(*e->nonlinear())) {
+            if (row != ground && col != ground) g.push_back({row, col, 0.0});
+        }
+    }
+    return LinearDae(linear.size(), g, c);
+}
+
+}  // namespace
+
+NonlinearDae::NonlinearDae(const MnaSystem& system) : system_(system), pattern_(with_nonlinear_pattern(system)) {
+    for (const auto& e : system.circuit().elements()) {
+        // A delay line's DC and AC stamps live outside G and C (stamp_dc_extra, stamp_ac_extra).
+        if (e->delay_spec()) {
+            throw SimulationError(fmt::format(
+                "{} '{}': delay lines in a network with nonlinear elements are not supported yet", e->kind(),
+                e->name()));
+        }
+    }
+    auto slot_of = [&](int row, int col) {
+        const auto& starts = pattern_.column_starts();
+        const auto& rows = pattern_.row_indices();
+        auto begin = rows.begin() + starts[static_cast<std::size_t>(col)];
+        auto end = rows.begin() + starts[static_cast<std::size_t>(col) + 1];
+        return static_cast<int>(std::lower_bound(begin, end, row) - rows.begin());
+    };
+    for (const Element* e : system.nonlinear_elements()) {
+        loads_.push_back(e->nonlinear());
+        first_entry_.push_back(entry_slot_.size());
+        for (const auto& [row, col] : declared_entries(*e->nonlinear())) {
+            entry_slot_.push_back(row == ground || col == ground ? -1 : slot_of(row, col));
+        }
+    }
+    first_entry_.push_back(entry_slot_.size());
+    f_.assign(size(), 0.0);
+    jacobian_.assign(entry_slot_.size(), 0.0);
+}
+
+void NonlinearDae::load(double t, std::span<const double> x, bool operating_point) {
+    std::fill(f_.begin(), f_.end(), 0.0);
+    const LoadPoint at{t, x, operating_point};
+    for (std::size_t i = 0; i < loads_.size(); ++i) {
+        std::span<double> entries(jacobian_.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
+        LoadOutput out(f_, entries);
+        loads_[i]->load(at, out);
+    }
+    const auto finite = [](double v) { return std::isfinite(v); };
+    if (std::all_of(f_.begin(), f_.end(), finite) && std::all_of(jacobian_.begin(), jacobian_.end(), finite)) return;
+    // Only on failure: load each element alone to name the one that went non-finite.
+    std::vector<double> own(size());
+    for (std::size_t i = 0; i < loads_.size(); ++i) {
+        std::fill(own.begin(), own.end(), 0.0);
+        std::span<double> entries(jacobian_.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
+        LoadOutput out(own, entries);
+        loads_[i]->load(at, out);
+        if (std::all_of(own.begin(), own.end(), finite) && std::all_of(entries.begin(), entries.end(), finite)) {
+            continue;
+        }
+        const Element& e = *system_.nonlinear_elements()[i];
+        throw SimulationError(fmt::format("{} '{}' (line {}): its value or derivative is not finite at t = {:g}",
+                                          e.kind(), e.name(), e.loc().line, t));
+    }
+    throw SimulationError(fmt::format("the nonlinear elements' sum is not finite at t = {:g}", t));
+}
+
+void NonlinearDae::residual(const SourceContext& ctx, std::span<const double> x, std::span<const double> xdot,
+                            std::span<double> r, double scale) {
+    load(ctx.t, x, ctx.operating_point);
+    system_.sources(ctx, r);
+    for (std::size_t i = 0; i < r.size(); ++i) r[i] = scale * r[i] - f_[i];
+    if (xdot.empty()) {
+        std::vector<double> zero(size(), 0.0);
+        pattern_.residual_from(x, zero, r);
+    } else {
+        pattern_.residual_from(x, xdot, r);
+    }
+}
+
+void NonlinearDae::jacobian(double cj, std::span<double> values) const {
+    const auto& g = pattern_.g_values();
+    const auto& c = pattern_.c_values();
+    for (std::size_t s = 0; s < values.size(); ++s) values[s] = g[s] + cj * c[s];
+    for (std::size_t k = 0; k < entry_slot_.size(); ++k) {
+        if (entry_slot_[k] >= 0) values[static_cast<std::size_t>(entry_slot_[k])] += jacobian_[k];
+    }
+}
+
+void NonlinearDae::residual_rate(double t, std::span<const double> x, std::span<double> out) {
+    SourceContext ctx;
+    ctx.t = t;
+    ctx.derivative = 1;
+    system_.sources(ctx, out);
+    std::vector<double> f_rate(size(), 0.0);
+    std::fill(f_.begin(), f_.end(), 0.0);
+    const LoadPoint at{t, x, false};
+    for (std::size_t i = 0; i < loads_.size(); ++i) {
+        std::span<double> entries(jacobian_.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
+        LoadOutput load_out(f_, entries, f_rate);
+        loads_[i]->load(at, load_out);
+    }
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = f_rate[i] - out[i];
+}
+
+LinearDae NonlinearDae::linearised(double t, std::span<const double> x) {
+    load(t, x, true);
+    std::vector<double> values(nonzeros());
+    jacobian(0.0, values);
+    std::vector<MatrixEntry> g;
+    std::vector<MatrixEntry> c;
+    for (std::size_t j = 0; j < size(); ++j) {
+        for (int s = column_starts()[j]; s < column_starts()[j + 1]; ++s) {
+            const auto slot = static_cast<std::size_t>(s);
+            const int row = row_indices()[slot];
+            g.push_back({row, static_cast<int>(j), values[slot]});
+            if (pattern_.c_values()[slot] != 0.0) c.push_back({row, static_cast<int>(j), pattern_.c_values()[slot]});
+        }
+    }
+    return LinearDae(size(), g, c);
+}
+
+}  // namespace gravelsim
