@@ -60,7 +60,7 @@ int residual_callback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* 
     const auto n = state->dae.size();
     try {
         state->dae.residual(at_time(t), {N_VGetArrayPointer(y), n}, {N_VGetArrayPointer(yp), n},
-                            {N_VGetArrayPointer(r), n});
+                            {N_VGetArrayPointer(r), n}, 1.0, false);
         return 0;
     } catch (const SimulationError& e) {
         state->failure = e.what();
@@ -254,6 +254,7 @@ private:
     void make_consistent(double t) {
         if (algebraic_rates(t)) {
             check(IDAReInit(ida_.get(), t, y_.get(), yp_.get()), "IDAReInit");
+            structure_hint_.clear();
             return;
         }
         structure_hint_ =
@@ -279,7 +280,8 @@ private:
             if (dae_.differential()[i] == 0.0) column_index[i] = columns++;
             if (!row_has_c[i]) row_index[i] = equations++;
         }
-        if (columns == 0 || columns != equations) return false;
+        if (columns == 0) return true;  // no algebraic unknowns: IDA's start is complete
+        if (columns != equations) return false;
         std::vector<double> rate(n_);
         dae_.residual_rate(t, y_.data(), rate);
         dae_.jacobian(0.0, state_.values);

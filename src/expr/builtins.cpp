@@ -22,7 +22,7 @@ double step_of(double x) { return std::isnan(x) ? kNaN : (x > 0 ? 1.0 : (x < 0 ?
 double ramp_of(double x) { return std::isnan(x) ? kNaN : (x > 0 ? x : 0.0); }
 double clamp01(double x) { return std::isnan(x) ? kNaN : (x < 0 ? 0.0 : (x > 1 ? 1.0 : x)); }
 // ngspice's pwr(x, y) = sgn(x)|x|^y: odd powers of a signed quantity.
-double signed_power(double x, double y) { return sign_of(x) * std::pow(std::fabs(x), y); }
+double signed_power(double x, double y) { return sign_of(x) * magnitude_power(std::fabs(x), y); }
 
 double zero_slope(double /*x*/, double /*fx*/) { return 0.0; }
 
@@ -35,8 +35,8 @@ void power_slopes(double a, double b, double& da, double& db) {
 
 void signed_power_slopes(double a, double b, double& da, double& db) {
     const double m = std::fabs(a);
-    da = b == 0.0 ? 0.0 : b * std::pow(m, b - 1.0);
-    db = m > 0 ? sign_of(a) * std::pow(m, b) * std::log(m) : 0.0;
+    da = b == 0.0 ? 0.0 : b * magnitude_power(m, b - 1.0);
+    db = m > 0 ? sign_of(a) * magnitude_power(m, b) * std::log(m) : 0.0;
 }
 
 // min and max take the selected operand's derivative (ngspice); at a tie, the first.
@@ -96,6 +96,18 @@ constexpr std::array kBuiltins{
 }  // namespace
 
 std::span<const Builtin> builtins() { return kBuiltins; }
+
+double magnitude_power(double magnitude, double y) {
+    if (!(y >= 1.0 && y <= 4.0)) return std::pow(magnitude, y);
+    switch (static_cast<int>(y)) {
+        case 1: if (y == 1.0) return magnitude; break;
+        case 2: if (y == 2.0) return magnitude * magnitude; break;
+        case 3: if (y == 3.0) return magnitude * magnitude * magnitude; break;
+        case 4: if (y == 4.0) return (magnitude * magnitude) * (magnitude * magnitude); break;
+        default: break;
+    }
+    return std::pow(magnitude, y);
+}
 
 std::optional<std::size_t> find_builtin(std::string_view name) {
     for (std::size_t i = 0; i < kBuiltins.size(); ++i) {

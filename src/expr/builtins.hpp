@@ -23,6 +23,10 @@ struct Builtin {
 
 std::span<const Builtin> builtins();
 
+// |x|^y, by multiplication for the small whole exponents behavioural
+// expressions are full of (x**3 of a cubic spring), else std::pow.
+double magnitude_power(double magnitude, double y);
+
 // Index into builtins(); names match case-insensitively, as SPICE netlists do.
 std::optional<std::size_t> find_builtin(std::string_view name);
 

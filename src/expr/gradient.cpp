@@ -117,10 +117,11 @@ double run(std::span<const Program::Op> ops, std::span<const double> probes, Sta
                         const double sign = a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0);
                         bool b_varies = false;
                         for (std::size_t j = 0; j < n; ++j) b_varies = b_varies || gb[j] != 0.0;
-                        const double da = b == 0.0 ? 0.0 : b * std::pow(m, b - 1.0) * sign;
-                        const double db = b_varies && m > 0 ? std::pow(m, b) * std::log(m) : 0.0;
+                        const double power = detail::magnitude_power(m, b);
+                        const double da = b == 0.0 ? 0.0 : b * detail::magnitude_power(m, b - 1.0) * sign;
+                        const double db = b_varies && m > 0 ? power * std::log(m) : 0.0;
                         combine(ga, da, gb, db, n);
-                        a = std::pow(m, b);
+                        a = power;
                         break;
                     }
                     case Code::lt: a = truth(a < b); set_zero(ga, n); break;

@@ -41,7 +41,7 @@ double execute(std::span<const Program::Op> ops, std::span<const double> probe_v
                     case Code::mul: a = a * b; break;
                     case Code::div: a = a / b; break;
                     case Code::pow: a = std::pow(a, b); break;
-                    case Code::abs_pow: a = std::pow(std::fabs(a), b); break;
+                    case Code::abs_pow: a = magnitude_power(std::fabs(a), b); break;
                     case Code::lt: a = truth(a < b); break;
                     case Code::le: a = truth(a <= b); break;
                     case Code::gt: a = truth(a > b); break;

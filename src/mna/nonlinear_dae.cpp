@@ -66,16 +66,23 @@ NonlinearDae::NonlinearDae(const MnaSystem& system) : system_(system), pattern_(
     jacobian_.assign(entry_slot_.size(), 0.0);
 }
 
-void NonlinearDae::load(double t, std::span<const double> x, bool operating_point) {
+void NonlinearDae::load(double t, std::span<const double> x, bool operating_point, bool with_jacobian) {
     std::fill(f_.begin(), f_.end(), 0.0);
     const LoadPoint at{t, x, operating_point};
     for (std::size_t i = 0; i < loads_.size(); ++i) {
+        if (!with_jacobian) {
+            LoadOutput out(f_);
+            loads_[i]->load(at, out);
+            continue;
+        }
         std::span<double> entries(jacobian_.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
         LoadOutput out(f_, entries);
         loads_[i]->load(at, out);
     }
     const auto finite = [](double v) { return std::isfinite(v); };
-    if (std::all_of(f_.begin(), f_.end(), finite) && std::all_of(jacobian_.begin(), jacobian_.end(), finite)) return;
+    if (std::all_of(f_.begin(), f_.end(), finite) &&
+        (!with_jacobian || std::all_of(jacobian_.begin(), jacobian_.end(), finite)))
+        return;
     // Only on failure: load each element alone to name the one that went non-finite.
     std::vector<double> own(size());
     for (std::size_t i = 0; i < loads_.size(); ++i) {
@@ -94,8 +101,8 @@ void NonlinearDae::load(double t, std::span<const double> x, bool operating_poin
 }
 
 void NonlinearDae::residual(const SourceContext& ctx, std::span<const double> x, std::span<const double> xdot,
-                            std::span<double> r, double scale) {
-    load(ctx.t, x, ctx.operating_point);
+                            std::span<double> r, double scale, bool with_jacobian) {
+    load(ctx.t, x, ctx.operating_point, with_jacobian);
     system_.sources(ctx, r);
     for (std::size_t i = 0; i < r.size(); ++i) r[i] = scale * r[i] - f_[i];
     if (xdot.empty()) {
@@ -132,7 +139,7 @@ void NonlinearDae::residual_rate(double t, std::span<const double> x, std::span<
 }
 
 LinearDae NonlinearDae::linearised(double t, std::span<const double> x) {
-    load(t, x, true);
+    load(t, x, true, true);
     std::vector<double> values(nonzeros());
     jacobian(0.0, values);
     std::vector<MatrixEntry> g;

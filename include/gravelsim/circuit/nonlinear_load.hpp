@@ -21,8 +21,11 @@ struct LoadPoint {
 // Rows and columns on ground are dropped here, so elements never test for it.
 class LoadOutput {
 public:
+    // F, its Jacobian entries and (if not empty) dF/dt.
     LoadOutput(std::span<double> f, std::span<double> jacobian, std::span<double> f_rate = {})
-        : f_(f), jacobian_(jacobian), f_rate_(f_rate) {}
+        : f_(f), jacobian_(jacobian), f_rate_(f_rate), wants_jacobian_(true) {}
+    // F alone.
+    explicit LoadOutput(std::span<double> f) : f_(f), wants_jacobian_(false) {}
     void add_f(Unknown row, double value) {
         if (row != ground) f_[static_cast<std::size_t>(row)] += value;
     }
@@ -31,6 +34,9 @@ public:
     void add_f_rate(Unknown row, double value) {
         if (row != ground && !f_rate_.empty()) f_rate_[static_cast<std::size_t>(row)] += value;
     }
+    // Whether the Jacobian is asked for: an integrator evaluates F far more
+    // often than it refactors, so F alone should cost F alone.
+    [[nodiscard]] bool wants_jacobian() const { return wants_jacobian_; }
     // The k-th declared entry (k counts the element's own declarations).
     void set_jacobian(std::size_t k, double value) { jacobian_[k] = value; }
 
@@ -38,6 +44,7 @@ private:
     std::span<double> f_;
     std::span<double> jacobian_;
     std::span<double> f_rate_;
+    bool wants_jacobian_;
 };
 
 // The part of an element that the analyses evaluate at every Newton
@@ -56,8 +63,9 @@ public:
     // factorisation's symbolic analysis is done once; duplicates are allowed
     // (their values add), ground rows and columns are dropped.
     virtual void jacobian_pattern(std::vector<std::pair<Unknown, Unknown>>& out) const = 0;
-    // Adds F_nl(x, t) and writes the values of the declared entries (each one
-    // exactly once; exact derivatives, never finite differences).
+    // Adds F_nl(x, t) and, where out.wants_jacobian(), writes the values of
+    // the declared entries (each one exactly once; exact derivatives, never
+    // finite differences).
     virtual void load(const LoadPoint& at, LoadOutput& out) const = 0;
 };
 

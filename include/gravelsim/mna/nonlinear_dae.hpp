@@ -28,11 +28,13 @@ public:
     [[nodiscard]] const std::vector<double>& c_values() const { return pattern_.c_values(); }
 
     // r = G x + C x' + F_nl(x, t) - scale * B(t); `scale` < 1 is DC source stepping.
-    // Throws SimulationError naming the element if its F is not finite at x.
+    // With `with_jacobian`, the elements' derivatives at x are loaded too,
+    // for jacobian(). Throws SimulationError naming the element if its F is
+    // not finite at x.
     void residual(const SourceContext& ctx, std::span<const double> x, std::span<const double> xdot,
-                  std::span<double> r, double scale = 1.0);
+                  std::span<double> r, double scale = 1.0, bool with_jacobian = true);
     // The values on the pattern of G + dF_nl/dx(x, t) + cj C, after a
-    // residual() at the same (t, x) (which loaded the elements).
+    // residual() with the Jacobian at the same (t, x).
     void jacobian(double cj, std::span<double> values) const;
 
     // dr/dt at fixed x and x': dF_nl/dt - B'(t), for the algebraic rates of a consistent start.
@@ -43,7 +45,7 @@ public:
     [[nodiscard]] LinearDae linearised(double t, std::span<const double> x);
 
 private:
-    void load(double t, std::span<const double> x, bool operating_point);
+    void load(double t, std::span<const double> x, bool operating_point, bool with_jacobian);
 
     const MnaSystem& system_;
     LinearDae pattern_;

@@ -90,7 +90,9 @@ public:
     BehaviouralSource(std::string name, SourceLoc loc, Output output, Unknown a, Unknown b, Unknown branch,
                       expr::Program program, std::vector<Slot> slots)
         : Element(std::move(name), loc), output_(output), a_(a), b_(b), k_(branch), program_(std::move(program)),
-          slots_(std::move(slots)) {}
+          slots_(std::move(slots)) {
+        plan();
+    }
 
     const char* kind() const override { return "behavioural source"; }
 
@@ -112,6 +114,7 @@ public:
             }
             s.a = *e->branch();
         }
+        plan();
     }
 
     void stamp(Stamper& s) const override {
@@ -179,7 +182,7 @@ private:
         return {{a_, 1.0}, {b_, -1.0}};
     }
 
-    // Per row, per slot, the columns the slot reads with their signs.
+    // The columns a slot reads, with their signs.
     static std::vector<std::pair<Unknown, double>> columns_of(const Slot& s) {
         switch (s.kind) {
             case Slot::Kind::voltage: return {{s.a, 1.0}, {s.b, -1.0}};
@@ -189,17 +192,34 @@ private:
         return {};
     }
 
-    void jacobian_pattern(std::vector<std::pair<Unknown, Unknown>>& out) const override {
+    // One Jacobian entry: row sign * column sign * d expr / d slot.
+    struct Entry {
+        Unknown row, col;
+        double factor;
+        std::size_t slot;
+    };
+
+    // The entries in declaration order, laid out once the slots are
+    // resolved (load() runs at every Newton iteration and allocates nothing).
+    void plan() {
+        entries_.clear();
         for (const auto& [row, sign] : rows()) {
-            for (const Slot& s : slots_) {
-                for (const auto& [col, c] : columns_of(s)) out.emplace_back(row, col);
+            for (std::size_t j = 0; j < slots_.size(); ++j) {
+                for (const auto& [col, c] : columns_of(slots_[j])) entries_.push_back({row, col, sign * c, j});
             }
         }
+        time_slot_.reset();
+        for (std::size_t j = 0; j < slots_.size(); ++j)
+            if (slots_[j].kind == Slot::Kind::time) time_slot_ = j;
+    }
+
+    void jacobian_pattern(std::vector<std::pair<Unknown, Unknown>>& out) const override {
+        for (const Entry& e : entries_) out.emplace_back(e.row, e.col);
     }
 
     void load(const LoadPoint& at, LoadOutput& out) const override {
         constexpr std::size_t kInline = 16;
-        std::array<double, 2 * kInline> inline_storage{};
+        std::array<double, 2 * kInline> inline_storage;  // filled below; not zeroed on this hot path
         std::vector<double> heap;
         double* storage = inline_storage.data();
         if (slots_.size() > kInline) {
@@ -209,21 +229,38 @@ private:
         std::span<double> values(storage, slots_.size());
         std::span<double> gradient(storage + slots_.size(), slots_.size());
         fill_values(at.t, at.x, values);
+        if (!out.wants_jacobian()) {
+            const double f = program_.evaluate(values);
+            if (output_ == Output::voltage) {
+                out.add_f(k_, -f);
+            } else {
+                out.add_f(a_, f);
+                out.add_f(b_, -f);
+            }
+            return;
+        }
         const double f = program_.evaluate_with_gradient(values, gradient);
-        std::size_t k = 0;
-        for (const auto& [row, sign] : rows()) {
-            out.add_f(row, sign * f);
-            for (std::size_t j = 0; j < slots_.size(); ++j) {
-                if (slots_[j].kind == Slot::Kind::time) out.add_f_rate(row, sign * gradient[j]);
-                for (const auto& [col, c] : columns_of(slots_[j])) out.set_jacobian(k++, sign * c * gradient[j]);
+        if (output_ == Output::voltage) {
+            out.add_f(k_, -f);
+            if (time_slot_) out.add_f_rate(k_, -gradient[*time_slot_]);
+        } else {
+            out.add_f(a_, f);
+            out.add_f(b_, -f);
+            if (time_slot_) {
+                out.add_f_rate(a_, gradient[*time_slot_]);
+                out.add_f_rate(b_, -gradient[*time_slot_]);
             }
         }
+        for (std::size_t k = 0; k < entries_.size(); ++k)
+            out.set_jacobian(k, entries_[k].factor * gradient[entries_[k].slot]);
     }
 
     Output output_;
     Unknown a_, b_, k_;
     expr::Program program_;
     std::vector<Slot> slots_;
+    std::vector<Entry> entries_;
+    std::optional<std::size_t> time_slot_;
 };
 
 }  // namespace
