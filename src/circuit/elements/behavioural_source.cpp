@@ -1,6 +1,7 @@
 // B: the behavioural source of ngspice,
 //   Bname n+ n- I={expr}   a current from n+ through the source to n-,
 //   Bname n+ n- V={expr}   v(n+) - v(n-) = expr, with its own branch current,
+// and the same as E/G cards: Ename n+ n- VALUE={expr} (V), Gname ... (I),
 // where expr may read v(node), v(a,b), i(element) (a branch current: V, L,
 // E, H or a V-form B) and `time`. The compiled expression's exact gradient
 // (expr::Program::evaluate_with_gradient) is the element's Jacobian.
@@ -88,13 +89,13 @@ public:
     enum class Output { current, voltage };
 
     BehaviouralSource(std::string name, SourceLoc loc, Output output, Unknown a, Unknown b, Unknown branch,
-                      expr::Program program, std::vector<Slot> slots)
+                      expr::Program program, std::vector<Slot> slots, const char* kind)
         : Element(std::move(name), loc), output_(output), a_(a), b_(b), k_(branch), program_(std::move(program)),
-          slots_(std::move(slots)) {
+          slots_(std::move(slots)), kind_(kind) {
         plan();
     }
 
-    const char* kind() const override { return "behavioural source"; }
+    const char* kind() const override { return kind_; }
 
     void resolve(const Circuit& circuit, Diagnostics& diags) override {
         for (Slot& s : slots_) {
@@ -261,7 +262,27 @@ private:
     std::vector<Slot> slots_;
     std::vector<Entry> entries_;
     std::optional<std::size_t> time_slot_;
+    const char* kind_;
 };
+
+}  // namespace
+
+namespace {
+
+std::unique_ptr<Element> make_expression_source(CardReader& reader, Unknown a, Unknown b, const netlist::Value& text,
+                                                BehaviouralSource::Output output, const char* kind) {
+    expr::NodePtr tree = expr::parse(text.text, text.loc, reader.context().diags());
+    if (!tree) return nullptr;
+    std::vector<Slot> slots;
+    ProbeBinder binder(reader, slots);
+    auto program = expr::compile(*tree, binder, reader.context().diags());
+    if (!program) return nullptr;
+    std::string name = reader.context().qualified(reader.name());
+    Unknown branch = ground;
+    if (output == BehaviouralSource::Output::voltage) branch = reader.context().circuit().add_branch("i(" + name + ")");
+    return std::make_unique<BehaviouralSource>(std::move(name), reader.loc(), output, a, b, branch,
+                                               std::move(*program), std::move(slots), kind);
+}
 
 }  // namespace
 
@@ -277,19 +298,22 @@ std::unique_ptr<Element> build_behavioural_source(CardReader& reader) {
                      fmt::format("{}: a B source takes exactly one of I={{expr}} and V={{expr}}", reader.name()));
         return nullptr;
     }
-    const netlist::Value& text = current != nullptr ? *current : *voltage;
-    expr::NodePtr tree = expr::parse(text.text, text.loc, reader.context().diags());
-    if (!tree) return nullptr;
-    std::vector<Slot> slots;
-    ProbeBinder binder(reader, slots);
-    auto program = expr::compile(*tree, binder, reader.context().diags());
-    if (!program) return nullptr;
-    std::string name = reader.context().qualified(reader.name());
-    const auto output = current != nullptr ? BehaviouralSource::Output::current : BehaviouralSource::Output::voltage;
-    Unknown branch = ground;
-    if (output == BehaviouralSource::Output::voltage) branch = reader.context().circuit().add_branch("i(" + name + ")");
-    return std::make_unique<BehaviouralSource>(std::move(name), reader.loc(), output, *a, *b, branch,
-                                               std::move(*program), std::move(slots));
+    if (current != nullptr)
+        return make_expression_source(reader, *a, *b, *current, BehaviouralSource::Output::current, "behavioural source");
+    return make_expression_source(reader, *a, *b, *voltage, BehaviouralSource::Output::voltage, "behavioural source");
+}
+
+bool has_value_expression(const CardReader& reader) { return reader.find_option("value") != nullptr; }
+
+std::unique_ptr<Element> build_value_source(CardReader& reader, bool voltage) {
+    auto a = reader.next_node("positive output node");
+    auto b = reader.next_node("negative output node");
+    const netlist::Value* value = reader.option_text("value");
+    bool clean = reader.finish({"value"});
+    if (!a || !b || !clean || value == nullptr) return nullptr;
+    return make_expression_source(reader, *a, *b, *value,
+                                  voltage ? BehaviouralSource::Output::voltage : BehaviouralSource::Output::current,
+                                  voltage ? "voltage source (VALUE=)" : "current source (VALUE=)");
 }
 
 }  // namespace gravelsim::elements

@@ -171,6 +171,7 @@ std::optional<CurrentControl> read_current_controlled(CardReader& reader, std::s
 }  // namespace
 
 std::unique_ptr<Element> build_vcvs(CardReader& reader) {
+    if (has_value_expression(reader)) return build_value_source(reader, true);
     auto t = read_voltage_controlled(reader, "voltage gain");
     bool clean = reader.finish();
     if (!t || !clean) return nullptr;
@@ -180,6 +181,7 @@ std::unique_ptr<Element> build_vcvs(CardReader& reader) {
 }
 
 std::unique_ptr<Element> build_vccs(CardReader& reader) {
+    if (has_value_expression(reader)) return build_value_source(reader, false);
     auto t = read_voltage_controlled(reader, "transconductance");
     bool clean = reader.finish();
     if (!t || !clean) return nullptr;
