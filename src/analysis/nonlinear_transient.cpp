@@ -35,6 +35,9 @@ using sundials::check;
 constexpr double ida_rtol_per_reltol = 1e-4;
 // Dense LU below this many unknowns, KLU above.
 constexpr std::size_t dense_size_limit = 60;
+// An algebraic unknown's absolute tolerance in IDAS's Newton test, in units
+// of vntol or abstol, where the error test leaves it out (as ida_transient.cpp).
+constexpr double newton_slack = 1e3;
 
 struct CallbackState {
     NonlinearDae& dae;
@@ -134,6 +137,112 @@ void error_handler(int, const char* module, const char* function, char* message,
     state->ida_message = fmt::format("{} in {}: {}", module, function, message);
 }
 
+// The algebraic part of the equations: the rows without a derivative and
+// the unknowns without one. Where the two are equally many and the block
+// regular, the algebraic unknowns follow from the states at any instant:
+// they are left out of IDAS's error test (a current through 100 ohm from a
+// node with a 1 nF charge asked for 1e-12 A of a value its inputs give to
+// 1e-8 A, and cost 150000 steps instead of 700), and every output row
+// solves them exactly from the interpolated states instead.
+class AlgebraicBlock {
+public:
+    explicit AlgebraicBlock(NonlinearDae& dae) : dae_(dae), n_(dae.size()), column_(n_, -1), row_(n_, -1) {
+        const std::vector<bool>& has_rate = dae.differential_rows();
+        for (std::size_t i = 0; i < n_; ++i) {
+            if (dae.differential()[i] == 0.0) column_[i] = columns_++;
+            if (!has_rate[i]) row_[i] = rows_++;
+        }
+    }
+
+    [[nodiscard]] bool empty() const { return columns_ == 0; }
+    [[nodiscard]] bool square() const { return columns_ == rows_; }
+    [[nodiscard]] bool algebraic(std::size_t i) const { return column_[i] >= 0; }
+
+    // The algebraic unknowns' rates given the states' (xdot's differential
+    // entries): the algebraic rows differentiated in time, J_aa x_a' =
+    // -(dr/dt + J_ad x_d'). False where the block is not square and regular.
+    bool rates(double t, std::span<const double> x, std::span<double> xdot) {
+        if (empty()) return true;
+        if (!square()) return false;
+        std::vector<double> rate(n_);
+        dae_.residual_rate(t, x, rate);
+        std::vector<double> rhs(static_cast<std::size_t>(columns_), 0.0);
+        for (std::size_t i = 0; i < n_; ++i)
+            if (row_[i] >= 0) rhs[static_cast<std::size_t>(row_[i])] = -rate[i];
+        if (!factor(xdot, rhs)) return false;
+        return solve(rhs, xdot, false);
+    }
+
+    // The algebraic unknowns at t from the states in x, by Newton on the
+    // algebraic rows (which hold no derivative, so xdot does not matter there).
+    bool project(double t, std::span<double> x, std::span<const double> xdot) {
+        if (empty()) return true;
+        if (!square()) return false;
+        std::vector<double> r(n_), rhs(static_cast<std::size_t>(columns_));
+        SourceContext ctx;
+        ctx.t = t;
+        for (int iteration = 0; iteration < max_iterations; ++iteration) {
+            dae_.residual(ctx, x, xdot, r);
+            for (std::size_t i = 0; i < n_; ++i)
+                if (row_[i] >= 0) rhs[static_cast<std::size_t>(row_[i])] = -r[i];
+            if (!factor({}, rhs)) return false;
+            double largest = 0.0, size = 0.0;
+            std::vector<double> before(x.begin(), x.end());
+            if (!solve(rhs, x, true)) return false;
+            for (std::size_t i = 0; i < n_; ++i) {
+                if (column_[i] < 0) continue;
+                largest = std::max(largest, std::abs(x[i] - before[i]));
+                size = std::max(size, std::abs(x[i]));
+            }
+            if (largest <= 1e-13 * size) break;
+        }
+        return true;
+    }
+
+private:
+    static constexpr int max_iterations = 4;
+
+    // J_aa from the Jacobian loaded last; with `xdot`, J_ad x_d' moved into rhs.
+    bool factor(std::span<const double> xdot, std::vector<double>& rhs) {
+        values_.resize(dae_.nonzeros());
+        dae_.jacobian(0.0, values_);
+        std::vector<Eigen::Triplet<double>> entries;
+        const auto& starts = dae_.column_starts();
+        const auto& rows = dae_.row_indices();
+        for (std::size_t j = 0; j < n_; ++j) {
+            for (int s = starts[j]; s < starts[j + 1]; ++s) {
+                const auto slot = static_cast<std::size_t>(s);
+                const int r = row_[static_cast<std::size_t>(rows[slot])];
+                if (r < 0) continue;
+                if (column_[j] >= 0) entries.emplace_back(r, column_[j], values_[slot]);
+                else if (!xdot.empty()) rhs[static_cast<std::size_t>(r)] -= values_[slot] * xdot[j];
+            }
+        }
+        Eigen::SparseMatrix<double> a(columns_, columns_);
+        a.setFromTriplets(entries.begin(), entries.end());
+        lu_.compute(a);
+        return lu_.info() == Eigen::Success;
+    }
+
+    // x_a (+)= J_aa^-1 rhs.
+    bool solve(const std::vector<double>& rhs, std::span<double> out, bool add) {
+        Eigen::VectorXd solution = lu_.solve(Eigen::Map<const Eigen::VectorXd>(rhs.data(), columns_));
+        if (lu_.info() != Eigen::Success || !solution.allFinite()) return false;
+        for (std::size_t j = 0; j < n_; ++j) {
+            if (column_[j] < 0) continue;
+            out[j] = add ? out[j] + solution[column_[j]] : solution[column_[j]];
+        }
+        return true;
+    }
+
+    NonlinearDae& dae_;
+    std::size_t n_;
+    std::vector<int> column_, row_;
+    int columns_ = 0, rows_ = 0;
+    std::vector<double> values_;
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu_;
+};
+
 class NonlinearRun {
 public:
     NonlinearRun(const MnaSystem& system, const AnalysisSpec& spec)
@@ -160,11 +269,17 @@ public:
         check(IDAInit(mem, residual_callback, 0.0, y_.get(), yp_.get()), "IDAInit");
         check(IDASetUserData(mem, &state_), "IDASetUserData");
         const double rtol = spec_.options.reltol * ida_rtol_per_reltol;
+        // Algebraic unknowns are projected at every output row; only IDAS's
+        // Newton test sees them, with a tolerance it can meet (as on the linear path).
+        suppress_algebraic_ = !algebraic_.empty() && algebraic_.square() && algebraic_.rates(0.0, y_.data(), yp_.data());
         auto atol = atol_.data();
-        for (std::size_t i = 0; i < n_; ++i)
+        for (std::size_t i = 0; i < n_; ++i) {
             atol[i] = sys_.circuit().is_node(static_cast<Unknown>(i)) ? spec_.options.vntol : spec_.options.abstol;
+            if (suppress_algebraic_ && algebraic_.algebraic(i)) atol[i] *= newton_slack;
+        }
         check(IDASVtolerances(mem, rtol, atol_.get()), "IDASVtolerances");
         check(IDASetId(mem, id_.get()), "IDASetId");
+        if (suppress_algebraic_) check(IDASetSuppressAlg(mem, SUNTRUE), "IDASetSuppressAlg");
         make_linear_solver();
         check(IDASetLinearSolver(mem, solver_->get(), matrix_->get()), "IDASetLinearSolver");
         check(IDASetJacFn(mem, dense_ ? dense_jacobian_callback : sparse_jacobian_callback), "IDASetJacFn");
@@ -263,53 +378,7 @@ private:
             "the nonlinear path does not reduce yet)";
     }
 
-    // The algebraic rows differentiated in time, (G + dF/dx) x' = -dr/dt,
-    // solved for the algebraic unknowns' rates given the states'. False
-    // where the algebraic block is not square and regular (then IDA's own
-    // start stands).
-    bool algebraic_rates(double t) {
-        std::vector<int> column_index(n_, -1), row_index(n_, -1);
-        std::vector<bool> row_has_c(n_, false);
-        const auto& starts = dae_.column_starts();
-        const auto& rows = dae_.row_indices();
-        for (std::size_t j = 0; j < n_; ++j)
-            for (int s = starts[j]; s < starts[j + 1]; ++s)
-                if (dae_.c_values()[static_cast<std::size_t>(s)] != 0.0) row_has_c[static_cast<std::size_t>(rows[static_cast<std::size_t>(s)])] = true;
-        int columns = 0, equations = 0;
-        for (std::size_t i = 0; i < n_; ++i) {
-            if (dae_.differential()[i] == 0.0) column_index[i] = columns++;
-            if (!row_has_c[i]) row_index[i] = equations++;
-        }
-        if (columns == 0) return true;  // no algebraic unknowns: IDA's start is complete
-        if (columns != equations) return false;
-        std::vector<double> rate(n_);
-        dae_.residual_rate(t, y_.data(), rate);
-        dae_.jacobian(0.0, state_.values);
-        std::vector<double> rhs(static_cast<std::size_t>(columns), 0.0);
-        for (std::size_t i = 0; i < n_; ++i)
-            if (row_index[i] >= 0) rhs[static_cast<std::size_t>(row_index[i])] = -rate[i];
-        std::vector<Eigen::Triplet<double>> entries;
-        auto yp = yp_.data();
-        for (std::size_t j = 0; j < n_; ++j) {
-            for (int s = starts[j]; s < starts[j + 1]; ++s) {
-                const auto slot = static_cast<std::size_t>(s);
-                const int r = row_index[static_cast<std::size_t>(rows[slot])];
-                if (r < 0) continue;
-                if (column_index[j] >= 0) entries.emplace_back(r, column_index[j], state_.values[slot]);
-                else rhs[static_cast<std::size_t>(r)] -= state_.values[slot] * yp[j];
-            }
-        }
-        Eigen::SparseMatrix<double> a(columns, columns);
-        a.setFromTriplets(entries.begin(), entries.end());
-        Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-        lu.compute(a);
-        if (lu.info() != Eigen::Success) return false;
-        Eigen::VectorXd solution = lu.solve(Eigen::Map<Eigen::VectorXd>(rhs.data(), columns));
-        if (lu.info() != Eigen::Success || !solution.allFinite()) return false;
-        for (std::size_t j = 0; j < n_; ++j)
-            if (column_index[j] >= 0) yp[j] = solution[column_index[j]];
-        return true;
-    }
+    bool algebraic_rates(double t) { return algebraic_.rates(t, y_.data(), yp_.data()); }
 
     void set_stop(double t, std::size_t next_break) {
         const double stop = next_break < breakpoints_.size() ? breakpoints_[next_break] : tran_.tstop;
@@ -328,11 +397,16 @@ private:
     void emit_interpolated(TransientSink& sink, double t, double reached) {
         const double at = std::min(t, reached);
         check(IDAGetDky(ida_.get(), at, 0, out_.get()), "IDAGetDky");
-        std::span<const double> rates;
-        if (sink.needs_rates()) {
-            check(IDAGetDky(ida_.get(), at, 1, out_rate_.get()), "IDAGetDky");
-            rates = out_rate_.data();
+        check(IDAGetDky(ida_.get(), at, 1, out_rate_.get()), "IDAGetDky");
+        if (suppress_algebraic_) {
+            if (!algebraic_.project(at, out_.data(), out_rate_.data()))
+                throw SimulationError(fmt::format("transient analysis failed at t = {:.9g} s: the algebraic equations "
+                                                  "have no solution near the integrated state",
+                                                  at));
+            if (sink.needs_rates()) algebraic_.rates(at, out_.data(), out_rate_.data());
         }
+        std::span<const double> rates;
+        if (sink.needs_rates()) rates = out_rate_.data();
         std::span<const double> integrals;
         if (quadratures_ > 0) {
             check(IDAGetQuadDky(ida_.get(), at, 0, q_out_.get()), "IDAGetQuadDky");
@@ -403,6 +477,8 @@ private:
     std::size_t next_row_ = 0;
     long max_steps_ = 0;
     std::string structure_hint_;  // why a start could not be made fully consistent
+    AlgebraicBlock algebraic_{dae_};
+    bool suppress_algebraic_ = false;
     TransientStats stats_;
 };
 

@@ -45,6 +45,7 @@ std::unique_ptr<Circuit> Elaborator::run(const netlist::Netlist& netlist) {
     }
     read_timing(netlist.top);
     read_roads(netlist.top);
+    read_models(netlist.top);
     expand(netlist.top);
     for (auto& e : circuit_->elements()) e->resolve(*circuit_, diags_);
     read_analysis_cards(netlist.top);
@@ -149,7 +150,7 @@ void Elaborator::build_element(const netlist::ElementCard& card) {
         for (const auto& k : element_kinds())
             if (k.keyword) keywords.emplace_back(k.key);
         std::string hint = did_you_mean(first, keywords);
-        diags_.error(card.loc, fmt::format("unknown element type '{}' of '{}'{}; gravelsim knows R C L V I E F G H B "
+        diags_.error(card.loc, fmt::format("unknown element type '{}' of '{}'{}; gravelsim knows R C L V I E F G H B D "
                                            "and X (subcircuits){}",
                                            card.name.substr(0, 1), card.name, hint,
                                            keywords.empty() ? "" : " and the mechanical keywords"));

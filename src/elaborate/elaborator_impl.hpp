@@ -29,6 +29,7 @@ public:
                                    std::string_view si_unit = {}) override;
     expr::Binder& parameters() override { return *frame_->params; }
     RoadProfilePtr road(const netlist::Value& name) override;
+    DeviceModelPtr model(const netlist::Value& name, std::string_view type, std::string_view element_kind) override;
     [[nodiscard]] std::string qualified(std::string_view local_name) const override;
     Circuit& circuit() override { return *circuit_; }
     Diagnostics& diags() override { return diags_; }
@@ -67,6 +68,10 @@ private:
     void read_initial_conditions(const netlist::DotCard& card);
     void read_print(const netlist::DotCard& card);
     void read_roads(const netlist::Scope& top);
+    // .model cards (model_card.cpp).
+    void read_models(const netlist::Scope& scope);
+    void read_model(const netlist::DotCard& card);
+    bool check_model(const DeviceModel& model, const netlist::DotCard& card);
     void read_road(const netlist::DotCard& card);
 
     const ElaborationOptions& options_;
@@ -85,6 +90,7 @@ private:
     std::optional<double> wavelength_;
     std::vector<std::string> stepped_names_;  // every .step's NAME, its values valid or not
     std::unordered_map<std::string, RoadProfilePtr> roads_;
+    std::unordered_map<std::string, DeviceModelPtr> models_;
     // Lower-cased subcircuit names of each scope searched so far (find_subckt).
     mutable std::unordered_map<const netlist::Scope*, std::unordered_map<std::string, const netlist::SubcktDef*>>
         subckt_index_;

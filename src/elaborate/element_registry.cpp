@@ -20,6 +20,8 @@ const std::vector<ElementKind>& element_kinds() {
         {"h", false, "Hname n+ n- Vctrl r", "current-controlled voltage source", elements::build_ccvs},
         {"b", false, "Bname n+ n- I={expr} | V={expr}", "behavioural (nonlinear) source",
          elements::build_behavioural_source},
+        {"d", false, "Dname anode cathode model [area] [OFF]", "junction diode (.model NAME D(...))",
+         elements::build_diode},
         // Mechanical components in SI units (mobility analogy), mapped in elements/mechanical.cpp.
         {"mass", true, "mass NAME node m=kg", "mass to the inertial ground (capacitor m)", elements::build_mass},
         {"spring", true, "spring NAME a b k=N/m [x0=m | f0=N]", "spring (inductor 1/k)", elements::build_spring},

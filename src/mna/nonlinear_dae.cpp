@@ -16,6 +16,14 @@ std::vector<std::pair<Unknown, Unknown>> declared_entries(const NonlinearLoad& l
     return entries;
 }
 
+std::vector<std::pair<Unknown, Unknown>> declared_charges(const NonlinearLoad& load) {
+    std::vector<std::pair<Unknown, Unknown>> entries;
+    load.charge_pattern(entries);
+    return entries;
+}
+
+// G with explicit zeros wherever a nonlinear element writes dF/dx or dQ/dx,
+// so one pattern serves G + dF/dx + cj (C + dQ/dx).
 LinearDae with_nonlinear_pattern(const MnaSystem& system) {
     std::vector<MatrixEntry> g;
     std::vector<MatrixEntry> c;
@@ -29,9 +37,10 @@ LinearDae with_nonlinear_pattern(const MnaSystem& system) {
         }
     }
     for (const Element* e : system.nonlinear_elements()) {
-        for (const auto& [row, col] : declared_entries(*e->nonlinear())) {
+        for (const auto& [row, col] : declared_entries(*e->nonlinear()))
             if (row != ground && col != ground) g.push_back({row, col, 0.0});
-        }
+        for (const auto& [row, col] : declared_charges(*e->nonlinear()))
+            if (row != ground && col != ground) g.push_back({row, col, 0.0});
     }
     return LinearDae(linear.size(), g, c);
 }
@@ -54,43 +63,65 @@ NonlinearDae::NonlinearDae(const MnaSystem& system) : system_(system), pattern_(
         auto end = rows.begin() + starts[static_cast<std::size_t>(col) + 1];
         return static_cast<int>(std::lower_bound(begin, end, row) - rows.begin());
     };
+    differential_ = pattern_.differential();
+    differential_rows_.assign(size(), false);
+    for (std::size_t j = 0; j < size(); ++j)
+        for (int s = column_starts()[j]; s < column_starts()[j + 1]; ++s)
+            if (pattern_.c_values()[static_cast<std::size_t>(s)] != 0.0)
+                differential_rows_[static_cast<std::size_t>(row_indices()[static_cast<std::size_t>(s)])] = true;
     for (const Element* e : system.nonlinear_elements()) {
         loads_.push_back(e->nonlinear());
         first_entry_.push_back(entry_slot_.size());
-        for (const auto& [row, col] : declared_entries(*e->nonlinear())) {
+        for (const auto& [row, col] : declared_entries(*e->nonlinear()))
             entry_slot_.push_back(row == ground || col == ground ? -1 : slot_of(row, col));
+        first_charge_.push_back(charge_slot_.size());
+        for (const auto& [row, col] : declared_charges(*e->nonlinear())) {
+            const bool grounded = row == ground || col == ground;
+            charge_slot_.push_back(grounded ? -1 : slot_of(row, col));
+            charge_entry_.emplace_back(grounded ? -1 : row, grounded ? -1 : col);
+            if (grounded) continue;
+            differential_[static_cast<std::size_t>(col)] = 1.0;
+            differential_rows_[static_cast<std::size_t>(row)] = true;
         }
     }
     first_entry_.push_back(entry_slot_.size());
+    first_charge_.push_back(charge_slot_.size());
+    has_charges_ = !charge_slot_.empty();
     f_.assign(size(), 0.0);
     jacobian_.assign(entry_slot_.size(), 0.0);
+    charge_jacobian_.assign(charge_slot_.size(), 0.0);
 }
 
-void NonlinearDae::load(double t, std::span<const double> x, bool operating_point, bool with_jacobian) {
+void NonlinearDae::load(double t, std::span<const double> x, std::span<const double> xdot, bool operating_point,
+                        bool with_jacobian) {
     std::fill(f_.begin(), f_.end(), 0.0);
-    const LoadPoint at{t, x, operating_point};
+    const LoadPoint at{t, x, operating_point, operating_point ? std::span<const double>{} : xdot};
+    // A transient residual needs the charges' slopes (dQ/dt = dQ/dx x'), a DC one does not.
+    const bool charges = has_charges_ && !operating_point;
     for (std::size_t i = 0; i < loads_.size(); ++i) {
-        if (!with_jacobian) {
-            LoadOutput out(f_);
-            loads_[i]->load(at, out);
-            continue;
-        }
         std::span<double> entries(jacobian_.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
-        LoadOutput out(f_, entries);
+        LoadOutput out = with_jacobian ? LoadOutput(f_, entries) : LoadOutput(f_);
+        if (charges || (with_jacobian && has_charges_))
+            out.ask_charges({charge_jacobian_.data() + first_charge_[i], first_charge_[i + 1] - first_charge_[i]});
         loads_[i]->load(at, out);
     }
     const auto finite = [](double v) { return std::isfinite(v); };
     if (std::all_of(f_.begin(), f_.end(), finite) &&
-        (!with_jacobian || std::all_of(jacobian_.begin(), jacobian_.end(), finite)))
+        (!with_jacobian || std::all_of(jacobian_.begin(), jacobian_.end(), finite)) &&
+        std::all_of(charge_jacobian_.begin(), charge_jacobian_.end(), finite))
         return;
     // Only on failure: load each element alone to name the one that went non-finite.
     std::vector<double> own(size());
+    std::vector<double> own_entries(jacobian_.size()), own_charges(charge_jacobian_.size());
     for (std::size_t i = 0; i < loads_.size(); ++i) {
         std::fill(own.begin(), own.end(), 0.0);
-        std::span<double> entries(jacobian_.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
+        std::span<double> entries(own_entries.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
+        std::span<double> charge(own_charges.data() + first_charge_[i], first_charge_[i + 1] - first_charge_[i]);
         LoadOutput out(own, entries);
+        out.ask_charges(charge);
         loads_[i]->load(at, out);
-        if (std::all_of(own.begin(), own.end(), finite) && std::all_of(entries.begin(), entries.end(), finite)) {
+        if (std::all_of(own.begin(), own.end(), finite) && std::all_of(entries.begin(), entries.end(), finite) &&
+            std::all_of(charge.begin(), charge.end(), finite)) {
             continue;
         }
         const Element& e = *system_.nonlinear_elements()[i];
@@ -102,14 +133,19 @@ void NonlinearDae::load(double t, std::span<const double> x, bool operating_poin
 
 void NonlinearDae::residual(const SourceContext& ctx, std::span<const double> x, std::span<const double> xdot,
                             std::span<double> r, double scale, bool with_jacobian) {
-    load(ctx.t, x, ctx.operating_point, with_jacobian);
+    load(ctx.t, x, xdot, ctx.operating_point || xdot.empty(), with_jacobian);
     system_.sources(ctx, r);
     for (std::size_t i = 0; i < r.size(); ++i) r[i] = scale * r[i] - f_[i];
     if (xdot.empty()) {
         std::vector<double> zero(size(), 0.0);
         pattern_.residual_from(x, zero, r);
-    } else {
-        pattern_.residual_from(x, xdot, r);
+        return;
+    }
+    pattern_.residual_from(x, xdot, r);
+    if (ctx.operating_point) return;
+    for (std::size_t k = 0; k < charge_entry_.size(); ++k) {
+        const auto [row, col] = charge_entry_[k];
+        if (row >= 0) r[static_cast<std::size_t>(row)] += charge_jacobian_[k] * xdot[static_cast<std::size_t>(col)];
     }
 }
 
@@ -119,6 +155,10 @@ void NonlinearDae::jacobian(double cj, std::span<double> values) const {
     for (std::size_t s = 0; s < values.size(); ++s) values[s] = g[s] + cj * c[s];
     for (std::size_t k = 0; k < entry_slot_.size(); ++k) {
         if (entry_slot_[k] >= 0) values[static_cast<std::size_t>(entry_slot_[k])] += jacobian_[k];
+    }
+    if (cj == 0.0) return;
+    for (std::size_t k = 0; k < charge_slot_.size(); ++k) {
+        if (charge_slot_[k] >= 0) values[static_cast<std::size_t>(charge_slot_[k])] += cj * charge_jacobian_[k];
     }
 }
 
@@ -133,15 +173,29 @@ void NonlinearDae::residual_rate(double t, std::span<const double> x, std::span<
     for (std::size_t i = 0; i < loads_.size(); ++i) {
         std::span<double> entries(jacobian_.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
         LoadOutput load_out(f_, entries, f_rate);
+        if (has_charges_)
+            load_out.ask_charges({charge_jacobian_.data() + first_charge_[i], first_charge_[i + 1] - first_charge_[i]});
         loads_[i]->load(at, load_out);
     }
     for (std::size_t i = 0; i < out.size(); ++i) out[i] = f_rate[i] - out[i];
 }
 
 LinearDae NonlinearDae::linearised(double t, std::span<const double> x) {
-    load(t, x, true, true);
+    // The charges' slopes at x are the small-signal capacitances.
+    std::fill(f_.begin(), f_.end(), 0.0);
+    const LoadPoint at{t, x, true};
+    for (std::size_t i = 0; i < loads_.size(); ++i) {
+        std::span<double> entries(jacobian_.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
+        LoadOutput out(f_, entries);
+        if (has_charges_)
+            out.ask_charges({charge_jacobian_.data() + first_charge_[i], first_charge_[i + 1] - first_charge_[i]});
+        loads_[i]->load(at, out);
+    }
     std::vector<double> values(nonzeros());
     jacobian(0.0, values);
+    std::vector<double> capacitance(pattern_.c_values());
+    for (std::size_t k = 0; k < charge_slot_.size(); ++k)
+        if (charge_slot_[k] >= 0) capacitance[static_cast<std::size_t>(charge_slot_[k])] += charge_jacobian_[k];
     std::vector<MatrixEntry> g;
     std::vector<MatrixEntry> c;
     for (std::size_t j = 0; j < size(); ++j) {
@@ -149,7 +203,7 @@ LinearDae NonlinearDae::linearised(double t, std::span<const double> x) {
             const auto slot = static_cast<std::size_t>(s);
             const int row = row_indices()[slot];
             g.push_back({row, static_cast<int>(j), values[slot]});
-            if (pattern_.c_values()[slot] != 0.0) c.push_back({row, static_cast<int>(j), pattern_.c_values()[slot]});
+            if (capacitance[slot] != 0.0) c.push_back({row, static_cast<int>(j), capacitance[slot]});
         }
     }
     return LinearDae(size(), g, c);

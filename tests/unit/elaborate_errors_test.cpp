@@ -74,7 +74,7 @@ bool note_follows(const Elaborated& e, std::string_view error, std::string_view 
 TEST(ElementErrors, UnknownElementLetter_NamesLetterAndCard) {
     auto e = elaborate_text("t\nQ1 a b c model\nR1 a 0 1\n.tran 1u 1m\n");
     EXPECT_TRUE(reported(*e, Severity::error,
-                         "unknown element type 'Q' of 'Q1'; gravelsim knows R C L V I E F G H B and X (subcircuits)", 2,
+                         "unknown element type 'Q' of 'Q1'; gravelsim knows R C L V I E F G H B D and X (subcircuits)", 2,
                          1, "test.cir", Match::prefix));
     EXPECT_EQ(e->diags.error_count(), 1u) << e->messages();
 }
@@ -597,10 +597,10 @@ TEST(ControlCardErrors, UnknownCard_SuggestsTheClosest) {
 }
 
 TEST(ControlCardErrors, IgnoredNgspiceCards_AreWarnings) {
-    auto e = elaborate_text("t\nR1 a 0 1\n.save v(a)\n.temp 27\n.model d1 d\n.tran 1u 1m\n");
+    auto e = elaborate_text("t\nR1 a 0 1\n.save v(a)\n.temp 27\n.width out=80\n.tran 1u 1m\n");
     EXPECT_TRUE(warning_at(*e, "'.save' is not used by gravelsim; ignored", 3, 1));
     EXPECT_TRUE(warning_at(*e, "'.temp' is not used by gravelsim; ignored", 4, 1));
-    EXPECT_TRUE(warning_at(*e, "'.model' is not used by gravelsim; ignored", 5, 1));
+    EXPECT_TRUE(warning_at(*e, "'.width' is not used by gravelsim; ignored", 5, 1));
     EXPECT_FALSE(e->diags.has_errors()) << e->messages();
 }
 

@@ -13,6 +13,10 @@ struct LoadPoint {
     double t = 0;
     std::span<const double> x;
     bool operating_point = false;  // a DC operating point: x' = 0
+    // The rates x' where a transient knows them: the Jacobian of
+    // dQ/dt = C(x) x' holds dC/dx x' beside c_j C(x), which an element with
+    // a strongly varying capacitance adds to its dF/dx entries.
+    std::span<const double> xdot = {};
 };
 
 // What a nonlinear element writes at each evaluation: its contributions to
@@ -26,6 +30,12 @@ public:
         : f_(f), jacobian_(jacobian), f_rate_(f_rate), wants_jacobian_(true) {}
     // F alone.
     explicit LoadOutput(std::span<double> f) : f_(f), wants_jacobian_(false) {}
+    // Where the charges' derivatives are asked for too (a transient: the
+    // residual holds dQ/dt = dQ/dx x'), they go into `charge_jacobian`.
+    void ask_charges(std::span<double> charge_jacobian) {
+        charge_jacobian_ = charge_jacobian;
+        wants_charges_ = true;
+    }
     void add_f(Unknown row, double value) {
         if (row != ground) f_[static_cast<std::size_t>(row)] += value;
     }
@@ -39,19 +49,24 @@ public:
     [[nodiscard]] bool wants_jacobian() const { return wants_jacobian_; }
     // The k-th declared entry (k counts the element's own declarations).
     void set_jacobian(std::size_t k, double value) { jacobian_[k] = value; }
+    [[nodiscard]] bool wants_charges() const { return wants_charges_; }
+    // The k-th declared entry of dQ/dx (charge_pattern's order).
+    void set_charge_jacobian(std::size_t k, double value) { charge_jacobian_[k] = value; }
 
 private:
     std::span<double> f_;
     std::span<double> jacobian_;
     std::span<double> f_rate_;
     bool wants_jacobian_;
+    std::span<double> charge_jacobian_;
+    bool wants_charges_ = false;
 };
 
 // The part of an element that the analyses evaluate at every Newton
 // iteration (DESIGN.md: "only nonlinear ones are evaluated per Newton
 // iteration"). Its constant part, if any, still goes through stamp(); the
 // equations are
-//     G x + C x' + F_nl(x, t) = B(t),
+//     G x + C x' + F_nl(x, t) + d/dt Q_nl(x) = B(t),
 // and the analyses own Newton: DC iterates F = B with gmin and source
 // stepping, the transient hands G + F_nl' + c_j C to IDAS as its Jacobian.
 // An element keeps no iteration state.
@@ -67,6 +82,11 @@ public:
     // the declared entries (each one exactly once; exact derivatives, never
     // finite differences).
     virtual void load(const LoadPoint& at, LoadOutput& out) const = 0;
+    // The (row, col) entries of dQ_nl/dx, for an element with nonlinear
+    // charges (a diode's junction and diffusion charges); their values come
+    // from load() where out.wants_charges(). The charges themselves are not
+    // needed: the residual holds dQ/dt = (dQ/dx) x'.
+    virtual void charge_pattern(std::vector<std::pair<Unknown, Unknown>>& /*out*/) const {}
 };
 
 }  // namespace gravelsim

@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "gravelsim/circuit/circuit.hpp"
+#include "gravelsim/circuit/device_model.hpp"
 #include "gravelsim/circuit/waveform.hpp"
 #include "gravelsim/diag/diagnostics.hpp"
 #include "gravelsim/expr/expr.hpp"
@@ -28,6 +29,9 @@ public:
     virtual expr::Binder& parameters() = 0;
     // A road profile defined by a .road card; reports an unknown name.
     virtual RoadProfilePtr road(const netlist::Value& name) = 0;
+    // A .model of `type` ("d", "sw"); reports an unknown name or another
+    // type, naming `element_kind` ("diode") in the message.
+    virtual DeviceModelPtr model(const netlist::Value& name, std::string_view type, std::string_view element_kind) = 0;
     // The flattened, lower-case name of a name written on the card ("x1.r1").
     [[nodiscard]] virtual std::string qualified(std::string_view local_name) const = 0;
     virtual Circuit& circuit() = 0;

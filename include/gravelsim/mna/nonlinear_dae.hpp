@@ -24,8 +24,10 @@ public:
     [[nodiscard]] const std::vector<int>& column_starts() const { return pattern_.column_starts(); }
     [[nodiscard]] const std::vector<int>& row_indices() const { return pattern_.row_indices(); }
     [[nodiscard]] std::size_t nonzeros() const { return pattern_.nonzeros(); }
-    [[nodiscard]] const std::vector<double>& differential() const { return pattern_.differential(); }
-    [[nodiscard]] const std::vector<double>& c_values() const { return pattern_.c_values(); }
+    // 1 where x_i' appears in the equations: through C or a nonlinear charge.
+    [[nodiscard]] const std::vector<double>& differential() const { return differential_; }
+    // Whether a row of the equations holds a derivative (through C or a charge).
+    [[nodiscard]] const std::vector<bool>& differential_rows() const { return differential_rows_; }
 
     // r = G x + C x' + F_nl(x, t) - scale * B(t); `scale` < 1 is DC source stepping.
     // With `with_jacobian`, the elements' derivatives at x are loaded too,
@@ -33,8 +35,9 @@ public:
     // not finite at x.
     void residual(const SourceContext& ctx, std::span<const double> x, std::span<const double> xdot,
                   std::span<double> r, double scale = 1.0, bool with_jacobian = true);
-    // The values on the pattern of G + dF_nl/dx(x, t) + cj C, after a
-    // residual() with the Jacobian at the same (t, x).
+    // The values on the pattern of G + dF_nl/dx(x, t) + cj (C + dQ_nl/dx), after a
+    // residual() with the Jacobian at the same (t, x, x') (whose dC/dx x'
+    // terms the elements add to dF/dx).
     void jacobian(double cj, std::span<double> values) const;
 
     // dr/dt at fixed x and x': dF_nl/dt - B'(t), for the algebraic rates of a consistent start.
@@ -45,7 +48,8 @@ public:
     [[nodiscard]] LinearDae linearised(double t, std::span<const double> x);
 
 private:
-    void load(double t, std::span<const double> x, bool operating_point, bool with_jacobian);
+    void load(double t, std::span<const double> x, std::span<const double> xdot, bool operating_point,
+              bool with_jacobian);
 
     const MnaSystem& system_;
     LinearDae pattern_;
@@ -54,6 +58,14 @@ private:
     std::vector<int> entry_slot_;           // per declared entry, its slot on the pattern (-1: ground)
     std::vector<double> f_;
     std::vector<double> jacobian_;
+    // The same for the charges' Jacobian dQ_nl/dx.
+    std::vector<std::size_t> first_charge_;
+    std::vector<int> charge_slot_;
+    std::vector<std::pair<int, int>> charge_entry_;  // (row, col), -1 for ground
+    std::vector<double> charge_jacobian_;
+    bool has_charges_ = false;
+    std::vector<double> differential_;
+    std::vector<bool> differential_rows_;
 };
 
 }  // namespace gravelsim

@@ -17,6 +17,7 @@ std::optional<std::string> closest_match(std::string_view word, const std::vecto
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
 
 std::string to_lower(std::string_view text);
+std::string to_upper(std::string_view text);
 bool iequals(std::string_view a, std::string_view b);
 
 }  // namespace gravelsim

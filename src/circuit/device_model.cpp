@@ -1,0 +1,52 @@
+#include "gravelsim/circuit/device_model.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace gravelsim {
+
+double DeviceModel::get(std::string_view parameter) const {
+    for (const auto& [name, value] : values)
+        if (name == parameter) return value;
+    return std::numeric_limits<double>::quiet_NaN();
+}
+
+bool DeviceModel::was_given(std::string_view parameter) const {
+    return std::find(given.begin(), given.end(), parameter) != given.end();
+}
+
+const std::vector<ModelType>& model_types() {
+    constexpr double none = std::numeric_limits<double>::infinity();
+    static const std::vector<ModelType> types = {
+        {"d",
+         "junction diode (ngspice level 1)",
+         {
+             {"IS", 1e-14, "saturation current (A)", {"JS"}},
+             {"N", 1.0, "emission coefficient"},
+             {"RS", 0.0, "series resistance (ohm)"},
+             {"CJO", 0.0, "zero-bias junction capacitance (F)", {"CJ0", "CJ"}},
+             {"VJ", 1.0, "junction potential (V)", {"PB"}},
+             {"M", 0.5, "grading coefficient", {"MJ"}},
+             {"TT", 0.0, "transit time (s)"},
+             {"FC", 0.5, "forward-bias depletion capacitance coefficient"},
+             {"BV", none, "reverse breakdown voltage (V), none by default"},
+             {"IBV", 1e-3, "current at the breakdown voltage (A)"},
+         },
+         // Temperature (the run is at TNOM), noise and sidewall parameters of ngspice.
+         {"EG", "XTI", "TNOM", "KF", "AF", "LEVEL", "TRS", "TRS1", "TRS2", "TBV", "TBV1", "TCV", "TM1", "TM2", "TTT1",
+          "TTT2", "TLEV", "TLEVC", "CTA", "CTP", "TPB", "TPHP", "JSW", "CJSW", "CJP", "PHP", "MJSW", "IKF", "IKR",
+          "NBV", "NR", "ISR", "DSKIP"}},
+        {"sw",
+         "voltage-controlled switch",
+         {
+             {"VT", 0.0, "threshold voltage (V)"},
+             {"VH", 0.0, "hysteresis half-width (V)"},
+             {"RON", 1.0, "on resistance (ohm)"},
+             {"ROFF", 1e12, "off resistance (ohm), 1/GMIN by default"},
+         },
+         {}},
+    };
+    return types;
+}
+
+}  // namespace gravelsim

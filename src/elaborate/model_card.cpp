@@ -1,0 +1,201 @@
+// .model NAME TYPE(P=V ...) and .model NAME TYPE P=V ...: checked against
+// the model types of device_model.cpp before any element is built, so an
+// element may use a model defined further down, as in SPICE.
+#include <fmt/format.h>
+
+#include "elaborator_impl.hpp"
+#include "gravelsim/util/suggest.hpp"
+#include "value_eval.hpp"
+
+namespace gravelsim {
+namespace {
+
+const ModelType* find_type(std::string_view key) {
+    for (const auto& t : model_types())
+        if (iequals(t.key, key)) return &t;
+    return nullptr;
+}
+
+const ModelParameter* find_parameter(const ModelType& type, std::string_view name) {
+    for (const auto& p : type.parameters) {
+        if (iequals(p.name, name)) return &p;
+        for (auto alias : p.aliases)
+            if (iequals(alias, name)) return &p;
+    }
+    return nullptr;
+}
+
+// One `P=V` of the card, from an assignment item or a call argument.
+struct Assignment {
+    std::string name;
+    SourceLoc name_loc;
+    netlist::Value value;
+};
+
+std::optional<Assignment> split_argument(const netlist::Value& arg) {
+    const std::size_t eq = arg.text.find('=');
+    if (eq == std::string::npos) return std::nullopt;
+    auto trim = [](std::string s) {
+        const auto b = s.find_first_not_of(" \t");
+        const auto e = s.find_last_not_of(" \t");
+        return b == std::string::npos ? std::string{} : s.substr(b, e - b + 1);
+    };
+    Assignment a;
+    a.name = trim(arg.text.substr(0, eq));
+    a.name_loc = arg.loc;
+    a.name_loc.length = static_cast<std::uint32_t>(std::max<std::size_t>(1, a.name.size()));
+    std::size_t value_start = arg.text.find_first_not_of(" \t", eq + 1);
+    if (value_start == std::string::npos) value_start = arg.text.size();
+    a.value = netlist::Value{trim(arg.text.substr(value_start)), arg.loc.advanced(static_cast<std::uint32_t>(value_start)),
+                             false};
+    a.value.loc.length = static_cast<std::uint32_t>(std::max<std::size_t>(1, a.value.text.size()));
+    return a;
+}
+
+}  // namespace
+
+void Elaborator::read_models(const netlist::Scope& scope) {
+    for (const auto& statement : scope.statements) {
+        const auto* card = std::get_if<netlist::DotCard>(&statement);
+        if (card == nullptr || card->command != "model") continue;
+        read_model(*card);
+    }
+}
+
+void Elaborator::read_model(const netlist::DotCard& card) {
+    const char* usage = "expected .model NAME TYPE(PARAMETER=VALUE ...)";
+    if (card.items.size() < 2 || card.items[0].kind != netlist::Item::Kind::value) {
+        diags_.error(card.items.empty() ? card.loc : card.items[0].loc, usage);
+        return;
+    }
+    const netlist::Item& name_item = card.items[0];
+    const netlist::Item& type_item = card.items[1];
+    const std::string type_text = type_item.kind == netlist::Item::Kind::call ? type_item.name : type_item.value.text;
+    const SourceLoc type_loc = type_item.kind == netlist::Item::Kind::call ? type_item.name_loc : type_item.loc;
+    const ModelType* type = type_item.kind == netlist::Item::Kind::assignment ? nullptr : find_type(type_text);
+    if (type == nullptr) {
+        std::vector<std::string> keys;
+        std::string list;
+        for (const auto& t : model_types()) {
+            keys.emplace_back(t.key);
+            list += (list.empty() ? "" : ", ") + to_upper(std::string(t.key)) + " (" + std::string(t.summary) + ")";
+        }
+        diags_.error(type_loc, fmt::format("model type '{}' of '{}' is not supported{}; gravelsim knows {}", type_text,
+                                           name_item.value.text, did_you_mean(to_lower(type_text), keys), list));
+        return;
+    }
+    DeviceModel model;
+    model.name = to_lower(name_item.value.text);
+    model.type = std::string(type->key);
+    model.loc = name_item.loc;
+    for (const auto& p : type->parameters) model.values.emplace_back(std::string(p.name), p.fallback);
+
+    std::vector<Assignment> assignments;
+    bool clean = true;
+    if (type_item.kind == netlist::Item::Kind::call) {
+        for (const auto& arg : type_item.args) {
+            auto a = split_argument(arg);
+            if (!a) {
+                diags_.error(arg.loc, fmt::format("{}: expected PARAMETER=VALUE in the model's list, got '{}'",
+                                                  model.name, arg.text));
+                clean = false;
+                continue;
+            }
+            assignments.push_back(*a);
+        }
+    }
+    for (std::size_t i = 2; i < card.items.size(); ++i) {
+        const auto& item = card.items[i];
+        if (item.kind != netlist::Item::Kind::assignment || item.key_is_call) {
+            diags_.error(item.loc, fmt::format("{}: expected PARAMETER=VALUE, got '{}'", model.name,
+                                               item.kind == netlist::Item::Kind::call ? item.name : item.value.text));
+            clean = false;
+            continue;
+        }
+        assignments.push_back(Assignment{item.name, item.name_loc, item.value});
+    }
+    std::vector<std::string> known;
+    for (const auto& p : type->parameters) known.emplace_back(p.name);
+    for (const auto& a : assignments) {
+        const ModelParameter* p = find_parameter(*type, a.name);
+        if (p == nullptr) {
+            bool ignored = false;
+            for (auto name : type->ignored) ignored = ignored || iequals(name, a.name);
+            if (ignored) {
+                diags_.warning(a.name_loc, fmt::format("{}: model parameter '{}' is not modelled by gravelsim (the "
+                                                       "run is at TNOM, without noise or sidewall terms); ignored",
+                                                       model.name, a.name));
+                continue;
+            }
+            diags_.error(a.name_loc, fmt::format("{}: unknown {} model parameter '{}'{}", model.name,
+                                                 to_upper(std::string(type->key)), a.name, did_you_mean(a.name, known)));
+            clean = false;
+            continue;
+        }
+        auto v = evaluate_value(a.value, globals_, diags_);
+        if (!v) {
+            clean = false;
+            continue;
+        }
+        for (auto& [name, value] : model.values)
+            if (name == p->name) value = *v;
+        model.given.emplace_back(p->name);
+    }
+    if (!clean) return;
+    if (!check_model(model, card)) return;
+    std::string key = model.name;  // not model.name itself: the model is moved from in the same call
+    if (!models_.emplace(std::move(key), std::make_shared<const DeviceModel>(std::move(model))).second) {
+        diags_.error(name_item.loc, fmt::format("model '{}' is defined twice", name_item.value.text));
+    }
+}
+
+// Ranges where a value outside would make the equations meaningless.
+bool Elaborator::check_model(const DeviceModel& model, const netlist::DotCard& card) {
+    auto positive = [&](std::string_view p) {
+        if (model.get(p) > 0) return true;
+        diags_.error(card.loc, fmt::format("{}: {} must be positive, got {:g}", model.name, p, model.get(p)));
+        return false;
+    };
+    auto non_negative = [&](std::string_view p) {
+        if (model.get(p) >= 0) return true;
+        diags_.error(card.loc, fmt::format("{}: {} must not be negative, got {:g}", model.name, p, model.get(p)));
+        return false;
+    };
+    if (model.type == "d") {
+        bool ok = positive("IS") && positive("N") && non_negative("RS") && non_negative("CJO") && positive("VJ") &&
+                  non_negative("TT") && positive("BV") && positive("IBV");
+        if (ok && !(model.get("M") >= 0 && model.get("M") < 1)) {
+            diags_.error(card.loc, fmt::format("{}: M must be in [0, 1), got {:g}", model.name, model.get("M")));
+            ok = false;
+        }
+        if (ok && !(model.get("FC") >= 0 && model.get("FC") < 1)) {
+            diags_.error(card.loc, fmt::format("{}: FC must be in [0, 1), got {:g}", model.name, model.get("FC")));
+            ok = false;
+        }
+        return ok;
+    }
+    if (model.type == "sw") return positive("RON") && positive("ROFF") && non_negative("VH");
+    return true;
+}
+
+DeviceModelPtr Elaborator::model(const netlist::Value& written, std::string_view type, std::string_view element_kind) {
+    const std::string name = to_lower(written.text);
+    auto it = models_.find(name);
+    if (it == models_.end()) {
+        std::vector<std::string> names;
+        for (const auto& [n, m] : models_)
+            if (m->type == type) names.push_back(n);
+        diags_.error(written.loc, fmt::format("unknown model '{}'{}; a {} needs a .model {} {}(...) card", written.text,
+                                              did_you_mean(name, names), element_kind, written.text,
+                                              to_upper(std::string(type))));
+        return nullptr;
+    }
+    if (it->second->type != type) {
+        diags_.error(written.loc, fmt::format("model '{}' is a {} model; a {} needs a {} model", written.text,
+                                              to_upper(it->second->type), element_kind, to_upper(std::string(type))));
+        return nullptr;
+    }
+    return it->second;
+}
+
+}  // namespace gravelsim
