@@ -9,7 +9,7 @@
 namespace gravelsim {
 namespace {
 
-// The element of a `body` card (src/circuit/elements/body.cpp).
+// The element of a `body` card (src/elements/body.cpp).
 bool is_rigid_body(const Element& e) { return std::string_view(e.kind()) == "rigid body"; }
 
 double entry(const Eigen::MatrixXd& m, Unknown r, Unknown c) {

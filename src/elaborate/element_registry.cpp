@@ -1,4 +1,4 @@
-#include "../circuit/elements/builders.hpp"
+#include "../elements/builders.hpp"
 #include "gravelsim/elaborate/build_context.hpp"
 #include "gravelsim/util/suggest.hpp"
 
