@@ -62,6 +62,7 @@ public:
             if (lu_.info() != Eigen::Success) break;
             for (std::size_t i = 0; i < n; ++i) rhs[static_cast<Eigen::Index>(i)] = -out.residual[i];
             Eigen::VectorXd dx = lu_.solve(rhs);
+            limit(x, dx);
             if (!damp(t, x, dx, g_shunt, scale, out.residual)) break;
             bool small = true;
             std::vector<double> next(n);
@@ -90,6 +91,14 @@ public:
     [[nodiscard]] const MnaSystem& system() const { return system_; }
 
 private:
+    // The elements' own step limiting (a diode's pnjlim) on x + dx.
+    void limit(const std::vector<double>& x, Eigen::VectorXd& dx) {
+        std::vector<double> next(x.size());
+        for (std::size_t i = 0; i < x.size(); ++i) next[i] = x[i] + dx[static_cast<Eigen::Index>(i)];
+        for (const Element* e : system_.nonlinear_elements()) e->nonlinear()->limit_update(x, next);
+        for (std::size_t i = 0; i < x.size(); ++i) dx[static_cast<Eigen::Index>(i)] = next[i] - x[i];
+    }
+
     // Backtracking: a full Newton update that leaves F non-finite or
     // larger (an exponential far past its knee: 1 A into a bare junction
     // asks for 240 V from 0 V) is halved until it is finite and decreases

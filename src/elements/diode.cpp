@@ -48,7 +48,8 @@ class Diode final : public Element, private NonlinearLoad {
 public:
     Diode(std::string name, SourceLoc loc, Unknown anode, Unknown cathode, Unknown junction, DiodeParameters p)
         : Element(std::move(name), loc), anode_(anode), cathode_(cathode), junction_(junction), p_(p),
-          vte_(p.n * thermal_voltage), knee_(matched_breakdown(p_, vte_)) {
+          vte_(p.n * thermal_voltage), knee_(matched_breakdown(p_, vte_)),
+          critical_(vte_ * std::log(vte_ / (std::numbers::sqrt2 * p_.is))) {
         // Depletion charge above FC VJ continues as a parabola with matching slope (ngspice's F1 F2 F3).
         f1_ = p_.vj * (1 - std::pow(1 - p_.fc, 1 - p_.m)) / (1 - p_.m);
         f2_ = std::pow(1 - p_.fc, 1 + p_.m);
@@ -172,10 +173,34 @@ private:
         }
     }
 
+    // ngspice's DEVpnjlim on the junction voltage: above the critical
+    // voltage an update of more than 2 Vte is replaced by a logarithmic
+    // one, applied to the junction's own node (or the cathode's, on ground).
+    void limit_update(std::span<const double> x_old, std::span<double> x_new) const override {
+        auto value = [](std::span<const double> x, Unknown u) { return u == ground ? 0.0 : x[static_cast<std::size_t>(u)]; };
+        const double old_vd = value(x_old, junction_) - value(x_old, cathode_);
+        const double new_vd = value(x_new, junction_) - value(x_new, cathode_);
+        if (!(new_vd > critical_ && std::abs(new_vd - old_vd) > 2 * vte_)) return;
+        double limited = critical_;
+        if (old_vd > 0) {
+            const double arg = 1 + (new_vd - old_vd) / vte_;
+            if (arg > 0) limited = old_vd + vte_ * std::log(arg);
+        } else {
+            limited = vte_ * std::log(new_vd / vte_);
+        }
+        const double shift = limited - new_vd;
+        if (junction_ != ground) {
+            x_new[static_cast<std::size_t>(junction_)] += shift;
+        } else if (cathode_ != ground) {
+            x_new[static_cast<std::size_t>(cathode_)] -= shift;
+        }
+    }
+
     Unknown anode_, cathode_, junction_;
     DiodeParameters p_;
     double vte_;
     double knee_;
+    double critical_;  // ngspice's Vcrit = Vte ln(Vte / (sqrt 2 IS))
     double f1_ = 0, f2_ = 1, f3_ = 1;
 };
 

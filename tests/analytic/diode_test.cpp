@@ -80,6 +80,14 @@ D1 1 0 dmod 2
     EXPECT_NEAR(s.at("v(1)"), junction + 10e-3 * 5 / 2, 1e-12);
 }
 
+TEST(DiodeDc, OneAmpereIntoABareJunction_ConvergesFromZeroToTheLog) {
+    // Newton from 0 V asks for hundreds of volts; pnjlim and step halving
+    // bring it to v = Vt ln(1 + (I - GMIN v)/IS).
+    Solved s = solve("bare\nI1 0 1 DC 1\nD1 1 0 dm\n.model dm D\n.op\n.end\n");
+    const double exact = root_of([](double v) { return 1e-14 * std::expm1(v / vt) + 1e-12 * v - 1.0; }, 0, 2);
+    EXPECT_NEAR(s.at("v(1)"), exact, 1e-12);
+}
+
 TEST(DiodeDc, ReverseBias_CarriesMinusIsAndGmin) {
     // -10 V through 1 Mohm: far below -3 N Vt, Id = -IS (1 + (3 Vt / (e vd))^3) + GMIN vd.
     Solved s = solve(R"(reverse

@@ -87,6 +87,11 @@ public:
     // from load() where out.wants_charges(). The charges themselves are not
     // needed: the residual holds dQ/dt = (dQ/dx) x'.
     virtual void charge_pattern(std::vector<std::pair<Unknown, Unknown>>& /*out*/) const {}
+    // Device step limiting in the DC Newton iteration (ngspice's pnjlim for a
+    // junction): given the iterate before and after a Newton update, pull
+    // x_new back where the element's law would overflow or overshoot. The
+    // default leaves the update alone.
+    virtual void limit_update(std::span<const double> /*x_old*/, std::span<double> /*x_new*/) const {}
 };
 
 }  // namespace gravelsim
