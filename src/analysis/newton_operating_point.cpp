@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include <Eigen/SparseLU>
@@ -28,8 +29,9 @@ struct Outcome {
 
 class NewtonSolver {
 public:
-    explicit NewtonSolver(const MnaSystem& system)
-        : system_(system), dae_(system), options_(system.circuit().analysis.options) {
+    NewtonSolver(const MnaSystem& system, NonlinearDae* shared)
+        : system_(system), owned_(shared == nullptr ? std::make_unique<NonlinearDae>(system) : nullptr),
+          dae_(shared != nullptr ? *shared : *owned_), options_(system.circuit().analysis.options) {
         const std::size_t n = dae_.size();
         matrix_.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
         std::vector<Eigen::Triplet<double>> zeros;
@@ -89,6 +91,7 @@ public:
     [[nodiscard]] const SolverOptions& options() const { return options_; }
     [[nodiscard]] std::size_t size() const { return dae_.size(); }
     [[nodiscard]] const MnaSystem& system() const { return system_; }
+    [[nodiscard]] NonlinearDae& dae() { return dae_; }
 
 private:
     // The elements' own step limiting (a diode's pnjlim) on x + dx.
@@ -194,7 +197,8 @@ private:
     }
 
     const MnaSystem& system_;
-    NonlinearDae dae_;
+    std::unique_ptr<NonlinearDae> owned_;
+    NonlinearDae& dae_;
     const SolverOptions& options_;
     Eigen::SparseMatrix<double> matrix_;
     Eigen::SparseLU<Eigen::SparseMatrix<double>> lu_;
@@ -290,14 +294,34 @@ std::optional<std::vector<double>> source_stepping(NewtonSolver& solver, double 
 
 }  // namespace
 
-std::vector<double> solve_newton_operating_point(const MnaSystem& system, double t, std::vector<double> guess) {
-    NewtonSolver solver(system);
+namespace {
+
+std::vector<double> solve_once(NewtonSolver& solver, double t, std::vector<double> guess) {
     guess.resize(solver.size(), 0.0);
     Outcome last = solver.iterate(t, guess, 0.0, 1.0, solver.options().itl1);
     if (last.converged) return last.x;
     if (auto x = gmin_stepping(solver, t, guess, last)) return *x;
     if (auto x = source_stepping(solver, t, std::vector<double>(solver.size(), 0.0), last)) return *x;
     throw SimulationError(failure_message(solver, last));
+}
+
+// A network of switches settles in at most one pass per mode, in practice a few.
+constexpr int max_mode_passes = 20;
+
+}  // namespace
+
+std::vector<double> solve_newton_operating_point(const MnaSystem& system, double t, std::vector<double> guess,
+                                                 NonlinearDae* dae) {
+    NewtonSolver solver(system, dae);
+    std::vector<double> x = solve_once(solver, t, std::move(guess));
+    for (int pass = 0; pass < max_mode_passes; ++pass) {
+        if (!solver.dae().settle_modes(t, x)) return x;
+        x = solve_once(solver, t, x);
+    }
+    throw SimulationError(fmt::format(
+        "the DC operating point did not settle: the switches' states keep changing after {} solutions (a switch "
+        "that controls itself through the network without hysteresis?)",
+        max_mode_passes));
 }
 
 }  // namespace gravelsim

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "gravelsim/mna/mna_system.hpp"
+#include "gravelsim/mna/nonlinear_dae.hpp"
 
 namespace gravelsim {
 
@@ -14,6 +15,11 @@ namespace gravelsim {
 // vntol (voltages) or abstol (currents), as in ngspice.
 // Throws SimulationError naming the unknowns that did not converge and
 // their last residuals.
-std::vector<double> solve_newton_operating_point(const MnaSystem& system, double t, std::vector<double> guess);
+// Elements with discrete modes (switches) are settled: after each solution
+// their law sets the modes at it, and the network is solved again until no
+// mode changes. With `dae`, its modes are used and left as settled (the
+// transient starts from them).
+std::vector<double> solve_newton_operating_point(const MnaSystem& system, double t, std::vector<double> guess,
+                                                 NonlinearDae* dae = nullptr);
 
 }  // namespace gravelsim

@@ -8,6 +8,7 @@
 // of current sources).
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <numeric>
 
@@ -23,6 +24,7 @@
 #include "gravelsim/analysis/stop_request.hpp"
 #include "gravelsim/mna/nonlinear_dae.hpp"
 #include "gravelsim/sundials/handles.hpp"
+#include "newton_operating_point.hpp"
 #include "transient_runs.hpp"
 #include "transient_support.hpp"
 
@@ -48,6 +50,11 @@ struct CallbackState {
     std::vector<sunindextype> sparse_rows;
     std::string failure;
     std::string ida_message;
+    // Root functions read the algebraic unknowns solved exactly at t (IDAS's
+    // interpolant of an unknown outside its error test is too coarse to
+    // time a switch by); empty where they are in the error test.
+    std::function<void(double, std::span<double>, std::span<const double>)> project;
+    std::vector<double> root_x;
 };
 
 SourceContext at_time(double t) {
@@ -130,6 +137,26 @@ int sparse_jacobian_callback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector
     std::copy(state->sparse_rows.begin(), state->sparse_rows.end(), SUNSparseMatrix_IndexValues(jac));
     std::copy(state->values.begin(), state->values.end(), SUNSparseMatrix_Data(jac));
     return 0;
+}
+
+int root_callback(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype* g, void* user) noexcept {
+    auto* state = static_cast<CallbackState*>(user);
+    try {
+        const auto n = state->dae.size();
+        std::span<const double> x(N_VGetArrayPointer(y), n);
+        if (state->project) {
+            state->root_x.assign(x.begin(), x.end());
+            state->project(t, state->root_x, {N_VGetArrayPointer(yp), n});
+            x = state->root_x;
+        }
+        state->dae.roots(t, x, {g, state->dae.root_count()});
+        return 0;
+    } catch (const std::exception& e) {
+        state->failure = e.what();
+    } catch (...) {
+        state->failure = "unknown exception in a root function";
+    }
+    return -1;
 }
 
 void error_handler(int, const char* module, const char* function, char* message, void* user) noexcept {
@@ -261,6 +288,11 @@ public:
         grid_ = output_grid(tran_);
         breakpoints_ = sys_.breakpoints(0.0, tran_.tstop);
         std::copy(start.x.begin(), start.x.end(), y_.data().begin());
+        if (!dae_.modes().empty()) {
+            // The switches' states at the operating point, settled on this run's own equations.
+            const std::vector<double> x0 = solve_newton_operating_point(sys_, 0.0, start.x, &dae_);
+            std::copy(x0.begin(), x0.end(), y_.data().begin());
+        }
         std::fill(yp_.data().begin(), yp_.data().end(), 0.0);
         std::copy(dae_.differential().begin(), dae_.differential().end(), id_.data().begin());
 
@@ -286,6 +318,15 @@ public:
         max_steps_ = step_budget(sys_, spec_, grid_.size(), breakpoints_.size());
         check(IDASetMaxNumSteps(mem, max_steps_), "IDASetMaxNumSteps");
         if (tran_.tmax) check(IDASetMaxStep(mem, *tran_.tmax), "IDASetMaxStep");
+        if (dae_.root_count() > 0) {
+            if (suppress_algebraic_) {
+                state_.project = [this](double t, std::span<double> x, std::span<const double> xdot) {
+                    algebraic_.project(t, x, xdot);
+                };
+            }
+            check(IDARootInit(mem, static_cast<int>(dae_.root_count()), root_callback), "IDARootInit");
+            roots_found_.assign(dae_.root_count(), 0);
+        }
         if (quadratures_ > 0) {
             check(IDAQuadInit(mem, quadrature_callback, q_.get()), "IDAQuadInit");
             check(IDAQuadSStolerances(mem, rtol, 1e-3 * spec_.options.vntol), "IDAQuadSStolerances");
@@ -304,6 +345,7 @@ public:
             const int flag = IDASolve(mem, tran_.tstop, &reached, y_.get(), yp_.get(), IDA_ONE_STEP);
             if (flag < 0) fail(flag, "IDASolve");
             const bool corner = flag == IDA_TSTOP_RETURN;
+            const bool event = flag == IDA_ROOT_RETURN;
             const double last_row = corner ? reached + corner_tolerance(tran_.tstop) : reached;
             while (next_row_ < grid_.size() && grid_[next_row_] <= last_row) emit_interpolated(sink, grid_[next_row_], reached);
             if (++steps_taken > max_steps_) {
@@ -314,6 +356,11 @@ public:
                                       reached, reason);
             }
             throw_if_stopped(stop, reached);
+            if (event && next_row_ < grid_.size()) {
+                check(IDAGetRootInfo(mem, roots_found_.data()), "IDAGetRootInfo");
+                if (dae_.cross_roots(roots_found_)) restart_after_event(reached, next_break);
+                continue;
+            }
             if (corner && next_row_ < grid_.size()) {
                 // A source corner: restart at low order from a consistent state, the kink not smeared.
                 accumulate_stats();
@@ -338,10 +385,49 @@ public:
             }
         }
         accumulate_stats();
+        if (stats_events_ > 0)
+            stats_.notes.push_back(fmt::format("{} switching event{} located and restarted at", stats_events_,
+                                               stats_events_ == 1 ? "" : "s"));
         return stats_;
     }
 
 private:
+    // A switch changed state at t: the states carry on, the algebraic
+    // unknowns jump to the new network's values, and IDAS restarts at low
+    // order with a fresh factorisation.
+    void restart_after_event(double t, std::size_t next_break) {
+        accumulate_stats();
+        ++stats_events_;
+        if (quadratures_ > 0) {
+            double tq = 0.0;
+            check(IDAGetQuad(ida_.get(), &tq, q_.get()), "IDAGetQuad");
+        }
+        // The states' rates change with the network (a capacitor the switch
+        // now charges): IDACalcIC solves them with the algebraic unknowns.
+        if (!dense_) {
+            check(SUNLinSol_KLUReInit(solver_->get(), matrix_->get(),
+                                      static_cast<sunindextype>(std::max<std::size_t>(dae_.nonzeros(), 1)),
+                                      SUNKLU_REINIT_PARTIAL),
+                  "SUNLinSol_KLUReInit");
+        }
+        if (suppress_algebraic_ && !algebraic_.project(t, y_.data(), yp_.data()))
+            throw SimulationError(fmt::format("transient analysis failed at t = {:.9g} s: no consistent state after "
+                                              "the switching there",
+                                              t));
+        check(IDAReInit(ida_.get(), t, y_.get(), yp_.get()), "IDAReInit");
+        set_stop(t, next_break);
+        const int flag = IDACalcIC(ida_.get(), IDA_YA_YDP_INIT, t + std::min(1e-3 * tran_.tstep, 0.5 * (next_stop(next_break) - t)));
+        if (flag < 0) fail(flag, "IDACalcIC");
+        check(IDAGetConsistentIC(ida_.get(), y_.get(), yp_.get()), "IDAGetConsistentIC");
+        if (algebraic_.rates(t, y_.data(), yp_.data())) check(IDAReInit(ida_.get(), t, y_.get(), yp_.get()), "IDAReInit");
+        if (quadratures_ > 0) check(IDAQuadReInit(ida_.get(), q_.get()), "IDAQuadReInit");
+        set_stop(t, next_break);
+    }
+
+    double next_stop(std::size_t next_break) const {
+        return next_break < breakpoints_.size() ? breakpoints_[next_break] : tran_.tstop;
+    }
+
     void make_linear_solver() {
         const auto n = static_cast<sunindextype>(n_);
         dense_ = spec_.options.solver == SolverChoice::dense ||
@@ -479,6 +565,8 @@ private:
     std::string structure_hint_;  // why a start could not be made fully consistent
     AlgebraicBlock algebraic_{dae_};
     bool suppress_algebraic_ = false;
+    std::vector<int> roots_found_;
+    long stats_events_ = 0;
     TransientStats stats_;
 };
 

@@ -22,6 +22,8 @@ const std::vector<ElementKind>& element_kinds() {
          elements::build_behavioural_source},
         {"d", false, "Dname anode cathode model [area] [OFF]", "junction diode (.model NAME D(...))",
          elements::build_diode},
+        {"s", false, "Sname n+ n- nc+ nc- model [ON|OFF]", "voltage-controlled switch (.model NAME SW(...))",
+         elements::build_voltage_switch},
         // Mechanical components in SI units (mobility analogy), mapped in elements/mechanical.cpp.
         {"mass", true, "mass NAME node m=kg", "mass to the inertial ground (capacitor m)", elements::build_mass},
         {"spring", true, "spring NAME a b k=N/m [x0=m | f0=N]", "spring (inductor 1/k)", elements::build_spring},

@@ -18,6 +18,7 @@ std::unique_ptr<Element> build_cccs(CardReader& reader);
 std::unique_ptr<Element> build_ccvs(CardReader& reader);
 std::unique_ptr<Element> build_behavioural_source(CardReader& reader);
 std::unique_ptr<Element> build_diode(CardReader& reader);
+std::unique_ptr<Element> build_voltage_switch(CardReader& reader);
 // E and G with VALUE={expr} (behavioural_source.cpp).
 bool has_value_expression(const CardReader& reader);
 std::unique_ptr<Element> build_value_source(CardReader& reader, bool voltage);

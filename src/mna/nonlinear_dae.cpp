@@ -87,6 +87,15 @@ NonlinearDae::NonlinearDae(const MnaSystem& system) : system_(system), pattern_(
     first_entry_.push_back(entry_slot_.size());
     first_charge_.push_back(charge_slot_.size());
     has_charges_ = !charge_slot_.empty();
+    first_mode_.push_back(0);
+    first_root_.push_back(0);
+    for (const NonlinearLoad* load : loads_) {
+        first_mode_.push_back(first_mode_.back() + load->mode_count());
+        first_root_.push_back(first_root_.back() + load->root_count());
+    }
+    modes_.assign(first_mode_.back(), 0);
+    for (std::size_t i = 0; i < loads_.size(); ++i)
+        loads_[i]->initial_modes({modes_.data() + first_mode_[i], first_mode_[i + 1] - first_mode_[i]});
     f_.assign(size(), 0.0);
     jacobian_.assign(entry_slot_.size(), 0.0);
     charge_jacobian_.assign(charge_slot_.size(), 0.0);
@@ -95,10 +104,11 @@ NonlinearDae::NonlinearDae(const MnaSystem& system) : system_(system), pattern_(
 void NonlinearDae::load(double t, std::span<const double> x, std::span<const double> xdot, bool operating_point,
                         bool with_jacobian) {
     std::fill(f_.begin(), f_.end(), 0.0);
-    const LoadPoint at{t, x, operating_point, operating_point ? std::span<const double>{} : xdot};
+    LoadPoint at{t, x, operating_point, operating_point ? std::span<const double>{} : xdot};
     // A transient residual needs the charges' slopes (dQ/dt = dQ/dx x'), a DC one does not.
     const bool charges = has_charges_ && !operating_point;
     for (std::size_t i = 0; i < loads_.size(); ++i) {
+        at.modes = modes_of(i);
         std::span<double> entries(jacobian_.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
         LoadOutput out = with_jacobian ? LoadOutput(f_, entries) : LoadOutput(f_);
         if (charges || (with_jacobian && has_charges_))
@@ -114,6 +124,7 @@ void NonlinearDae::load(double t, std::span<const double> x, std::span<const dou
     std::vector<double> own(size());
     std::vector<double> own_entries(jacobian_.size()), own_charges(charge_jacobian_.size());
     for (std::size_t i = 0; i < loads_.size(); ++i) {
+        at.modes = modes_of(i);
         std::fill(own.begin(), own.end(), 0.0);
         std::span<double> entries(own_entries.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
         std::span<double> charge(own_charges.data() + first_charge_[i], first_charge_[i + 1] - first_charge_[i]);
@@ -169,8 +180,9 @@ void NonlinearDae::residual_rate(double t, std::span<const double> x, std::span<
     system_.sources(ctx, out);
     std::vector<double> f_rate(size(), 0.0);
     std::fill(f_.begin(), f_.end(), 0.0);
-    const LoadPoint at{t, x, false};
+    LoadPoint at{t, x, false};
     for (std::size_t i = 0; i < loads_.size(); ++i) {
+        at.modes = modes_of(i);
         std::span<double> entries(jacobian_.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
         LoadOutput load_out(f_, entries, f_rate);
         if (has_charges_)
@@ -183,8 +195,9 @@ void NonlinearDae::residual_rate(double t, std::span<const double> x, std::span<
 LinearDae NonlinearDae::linearised(double t, std::span<const double> x) {
     // The charges' slopes at x are the small-signal capacitances.
     std::fill(f_.begin(), f_.end(), 0.0);
-    const LoadPoint at{t, x, true};
+    LoadPoint at{t, x, true};
     for (std::size_t i = 0; i < loads_.size(); ++i) {
+        at.modes = modes_of(i);
         std::span<double> entries(jacobian_.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
         LoadOutput out(f_, entries);
         if (has_charges_)
@@ -207,6 +220,41 @@ LinearDae NonlinearDae::linearised(double t, std::span<const double> x) {
         }
     }
     return LinearDae(size(), g, c);
+}
+
+void NonlinearDae::roots(double t, std::span<const double> x, std::span<double> g) const {
+    LoadPoint at{t, x, false};
+    for (std::size_t i = 0; i < loads_.size(); ++i) {
+        if (loads_[i]->root_count() == 0) continue;
+        at.modes = modes_of(i);
+        loads_[i]->roots(at, g.subspan(first_root_[i], first_root_[i + 1] - first_root_[i]));
+    }
+}
+
+bool NonlinearDae::cross_roots(std::span<const int> found) {
+    bool changed = false;
+    for (std::size_t i = 0; i < loads_.size(); ++i) {
+        std::span<int> modes(modes_.data() + first_mode_[i], first_mode_[i + 1] - first_mode_[i]);
+        for (std::size_t k = first_root_[i]; k < first_root_[i + 1]; ++k) {
+            if (found[k] == 0) continue;
+            const std::vector<int> before(modes.begin(), modes.end());
+            loads_[i]->cross_root(k - first_root_[i], found[k], modes);
+            changed = changed || !std::equal(before.begin(), before.end(), modes.begin());
+        }
+    }
+    return changed;
+}
+
+bool NonlinearDae::settle_modes(double t, std::span<const double> x) {
+    bool changed = false;
+    LoadPoint at{t, x, false};
+    for (std::size_t i = 0; i < loads_.size(); ++i) {
+        if (loads_[i]->mode_count() == 0) continue;
+        at.modes = modes_of(i);
+        std::span<int> modes(modes_.data() + first_mode_[i], first_mode_[i + 1] - first_mode_[i]);
+        changed = loads_[i]->settle_modes(at, modes) || changed;
+    }
+    return changed;
 }
 
 }  // namespace gravelsim

@@ -125,7 +125,8 @@ INSTANTIATE_TEST_SUITE_P(
                       CrossCheck{"b_source_feedback.cir", "10u 5m 0 0.1u"},
                       CrossCheck{"eg_value.cir", "10u 3m 0 0.1u"},
                       CrossCheck{"diode_rectifier.cir", "1u 300u 0 10n"},
-                      CrossCheck{"diode_clipper.cir", "5u 3m 0 50n"}),
+                      CrossCheck{"diode_clipper.cir", "5u 3m 0 50n"},
+                      CrossCheck{"switch_rc.cir", "10u 3m 0 10n"}),
     [](const ::testing::TestParamInfo<CrossCheck>& info) {
         std::string name = info.param.file;
         name = name.substr(0, name.find('.'));

@@ -17,6 +17,9 @@ struct LoadPoint {
     // dQ/dt = C(x) x' holds dC/dx x' beside c_j C(x), which an element with
     // a strongly varying capacitance adds to its dF/dx entries.
     std::span<const double> xdot = {};
+    // The element's own discrete modes (a switch: on or off), which the
+    // analysis keeps and changes at the element's roots.
+    std::span<const int> modes = {};
 };
 
 // What a nonlinear element writes at each evaluation: its contributions to
@@ -92,6 +95,21 @@ public:
     // x_new back where the element's law would overflow or overshoot. The
     // default leaves the update alone.
     virtual void limit_update(std::span<const double> /*x_old*/, std::span<double> /*x_new*/) const {}
+
+    // State events (DESIGN.md): an element with a discontinuity keeps
+    // discrete modes, which the analysis stores and passes in LoadPoint, and
+    // declares root functions g(x, t) whose sign changes are its events. The
+    // transient locates them (IDARootInit), calls cross_root, and restarts
+    // from a consistent state; the operating point settles the modes.
+    [[nodiscard]] virtual std::size_t mode_count() const { return 0; }
+    // The modes before anything is known (a switch's ON/OFF on its card).
+    virtual void initial_modes(std::span<int> /*modes*/) const {}
+    [[nodiscard]] virtual std::size_t root_count() const { return 0; }
+    virtual void roots(const LoadPoint& /*at*/, std::span<double> /*g*/) const {}
+    // Root `root` crossed in `direction` (+1 rising, -1 falling): the new modes.
+    virtual void cross_root(std::size_t /*root*/, int /*direction*/, std::span<int> /*modes*/) const {}
+    // The modes the element's law gives at `at` (its hysteresis kept); true if they changed.
+    virtual bool settle_modes(const LoadPoint& /*at*/, std::span<int> /*modes*/) const { return false; }
 };
 
 }  // namespace gravelsim

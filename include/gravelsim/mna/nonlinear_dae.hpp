@@ -43,6 +43,16 @@ public:
     // dr/dt at fixed x and x': dF_nl/dt - B'(t), for the algebraic rates of a consistent start.
     void residual_rate(double t, std::span<const double> x, std::span<double> out);
 
+    // State events: the elements' modes, their root functions and how a
+    // crossing changes the modes.
+    [[nodiscard]] std::size_t root_count() const { return first_root_.back(); }
+    void roots(double t, std::span<const double> x, std::span<double> g) const;
+    // After IDAS reports roots (`found[k]` = +1 rising, -1 falling, 0 none): true if a mode changed.
+    bool cross_roots(std::span<const int> found);
+    // Every element's modes as its law gives them at x; true if one changed.
+    bool settle_modes(double t, std::span<const double> x);
+    [[nodiscard]] const std::vector<int>& modes() const { return modes_; }
+
     // The small-signal equations at x (an operating point): G + dF_nl/dx
     // and C as a linear DAE, what AC analysis and .modes solve.
     [[nodiscard]] LinearDae linearised(double t, std::span<const double> x);
@@ -66,6 +76,11 @@ private:
     bool has_charges_ = false;
     std::vector<double> differential_;
     std::vector<bool> differential_rows_;
+    std::vector<int> modes_;
+    std::vector<std::size_t> first_mode_, first_root_;
+    [[nodiscard]] std::span<const int> modes_of(std::size_t i) const {
+        return {modes_.data() + first_mode_[i], first_mode_[i + 1] - first_mode_[i]};
+    }
 };
 
 }  // namespace gravelsim
