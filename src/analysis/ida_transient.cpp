@@ -230,7 +230,7 @@ public:
           out_(n_, ctx_), out_rate_(n_, ctx_), id_(n_, ctx_),
           q_(std::max<std::size_t>(quadratures_, 1), ctx_), q_out_(std::max<std::size_t>(quadratures_, 1), ctx_),
           ida_(ctx_), sources_(sys, form), original_(form), state_{dae_, sources_, &history_, sys.circuit(), original_, n0_,
-                                                              {}, {}, {}, {}, 0.0, {}},
+                                                              {}, {}, {}, {}, 0.0, {}, {}, {}, {}, {}},
           consistent_(sys, form) {
         for (const auto& e : sys.circuit().elements()) {
             if (auto d = e->delay_spec()) history_.add_channel(*e, *d->sense, d->delay);

@@ -277,7 +277,7 @@ public:
           quadratures_(system.circuit().integrands.size()), y_(n_, ctx_), yp_(n_, ctx_), out_(n_, ctx_),
           out_rate_(n_, ctx_), id_(n_, ctx_), atol_(n_, ctx_), q_(std::max<std::size_t>(quadratures_, 1), ctx_),
           q_out_(std::max<std::size_t>(quadratures_, 1), ctx_), ida_(ctx_),
-          state_{dae_, system.circuit(), std::vector<double>(n_), std::vector<double>(dae_.nonzeros()), {}, {}, {}, {}} {}
+          state_{dae_, system.circuit(), std::vector<double>(n_), std::vector<double>(dae_.nonzeros()), {}, {}, {}, {}, {}, {}} {}
 
     TransientStats execute(const TransientStart& start, TransientSink& sink, const StopRequest* stop) {
         if (tran_.uic) {

@@ -95,9 +95,9 @@ std::unique_ptr<Element> build_voltage_switch(CardReader& reader) {
     auto c = reader.next_node("positive controlling node");
     auto d = reader.next_node("negative controlling node");
     const netlist::Value* model_name = reader.next_value("model name");
+    // OFF is the default; the keyword is accepted as ngspice writes it.
     const bool on = reader.accept_keyword("on");
-    const bool off = !on && reader.accept_keyword("off");
-    (void)off;
+    if (!on) reader.accept_keyword("off");
     bool clean = reader.finish();
     if (!a || !b || !c || !d || !model_name || !clean) return nullptr;
     DeviceModelPtr model = reader.context().model(*model_name, "sw", "switch");
