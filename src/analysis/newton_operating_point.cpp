@@ -164,7 +164,7 @@ private:
         ctx.operating_point = true;
         try {
             dae_.residual(ctx, x, {}, r, scale);
-        } catch (const SimulationError& e) {
+        } catch (const NonlinearNetworkError& e) {
             last_failure_ = e.what();
             return false;
         }
@@ -210,6 +210,13 @@ public:
 };
 
 std::string failure_message(const NewtonSolver& solver, const Outcome& last) {
+    const bool moved = std::any_of(last.update.begin(), last.update.end(), [](double d) { return d != 0.0; });
+    if (!moved && !solver.last_failure_.empty()) {
+        // Not one Newton update could be taken: the equations are not finite where the iteration starts.
+        return fmt::format("the DC operating point cannot be computed: {} (sqrt or log of a negative value, or an "
+                           "overflowing exp?)",
+                           solver.last_failure_);
+    }
     // The unknowns whose updates were furthest outside their tolerance.
     const std::size_t n = solver.size();
     std::vector<std::pair<double, std::size_t>> worst;
@@ -311,7 +318,7 @@ constexpr int max_mode_passes = 20;
 }  // namespace
 
 std::vector<double> solve_newton_operating_point(const MnaSystem& system, double t, std::vector<double> guess,
-                                                 NonlinearDae* dae) {
+                                                 NonlinearDae* dae) try {
     NewtonSolver solver(system, dae);
     std::vector<double> x = solve_once(solver, t, std::move(guess));
     for (int pass = 0; pass < max_mode_passes; ++pass) {
@@ -322,6 +329,8 @@ std::vector<double> solve_newton_operating_point(const MnaSystem& system, double
         "the DC operating point did not settle: the switches' states keep changing after {} solutions (a switch "
         "that controls itself through the network without hysteresis?)",
         max_mode_passes));
+} catch (const NonlinearNetworkError& e) {
+    throw SimulationError(e.what());
 }
 
 }  // namespace gravelsim

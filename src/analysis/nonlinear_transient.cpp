@@ -72,7 +72,7 @@ int residual_callback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* 
         state->dae.residual(at_time(t), {N_VGetArrayPointer(y), n}, {N_VGetArrayPointer(yp), n},
                             {N_VGetArrayPointer(r), n}, 1.0, false);
         return 0;
-    } catch (const SimulationError& e) {
+    } catch (const NonlinearNetworkError& e) {
         state->failure = e.what();
         return 1;
     } catch (const std::exception& e) {
@@ -574,8 +574,12 @@ private:
 
 TransientStats integrate_nonlinear(const MnaSystem& system, const AnalysisSpec& spec, const TransientStart& start,
                                    TransientSink& sink, const StopRequest* stop) {
-    NonlinearRun run(system, spec);
-    return run.execute(start, sink, stop);
+    try {
+        NonlinearRun run(system, spec);
+        return run.execute(start, sink, stop);
+    } catch (const NonlinearNetworkError& e) {
+        throw SimulationError(std::string("transient analysis: ") + e.what());
+    }
 }
 
 }  // namespace gravelsim

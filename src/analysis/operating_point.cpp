@@ -235,8 +235,13 @@ HeldOperatingPoint solve_held_operating_point(const MnaSystem& system, const std
 
 LinearDae linearised_at_operating_point(const MnaSystem& system) {
     std::vector<double> x = solve_operating_point(system, system.circuit().analysis.initial_conditions, 0.0);
-    NonlinearDae dae(system);
-    return dae.linearised(0.0, x);
+    try {
+        NonlinearDae dae(system);
+        if (!dae.modes().empty()) x = solve_newton_operating_point(system, 0.0, x, &dae);  // the switches' states
+        return dae.linearised(0.0, x);
+    } catch (const NonlinearNetworkError& e) {
+        throw SimulationError(e.what());
+    }
 }
 
 }  // namespace gravelsim

@@ -5,8 +5,6 @@
 
 #include <fmt/format.h>
 
-#include "gravelsim/analysis/simulation_error.hpp"
-
 namespace gravelsim {
 namespace {
 
@@ -51,7 +49,7 @@ NonlinearDae::NonlinearDae(const MnaSystem& system) : system_(system), pattern_(
     for (const auto& e : system.circuit().elements()) {
         // A delay line's DC and AC stamps live outside G and C (stamp_dc_extra, stamp_ac_extra).
         if (e->delay_spec()) {
-            throw SimulationError(fmt::format(
+            throw NonlinearNetworkError(fmt::format(
                 "{} '{}': delay lines in a network with nonlinear elements are not supported yet", e->kind(),
                 e->name()));
         }
@@ -136,10 +134,10 @@ void NonlinearDae::load(double t, std::span<const double> x, std::span<const dou
             continue;
         }
         const Element& e = *system_.nonlinear_elements()[i];
-        throw SimulationError(fmt::format("{} '{}' (line {}): its value or derivative is not finite at t = {:g}",
+        throw NonlinearNetworkError(fmt::format("{} '{}' (line {}): its value or derivative is not finite at t = {:g}",
                                           e.kind(), e.name(), e.loc().line, t));
     }
-    throw SimulationError(fmt::format("the nonlinear elements' sum is not finite at t = {:g}", t));
+    throw NonlinearNetworkError(fmt::format("the nonlinear elements' sum is not finite at t = {:g}", t));
 }
 
 void NonlinearDae::residual(const SourceContext& ctx, std::span<const double> x, std::span<const double> xdot,

@@ -149,6 +149,27 @@ B1 1 0 I={v(1)*v(1)+1}
     }
 }
 
+TEST(BehaviouralSourceDc, SquareRootOfANegativeVoltage_IsAnErrorNamingTheElement) {
+    // ngspice would carry on with a huge value; gravelsim names the element and stops (exit 1).
+    auto e = test_support::elaborate_text(R"(negative root
+V1 1 0 DC -1
+B1 2 0 I={sqrt(v(1))}
+R2 2 0 1
+.op
+.end
+)");
+    ASSERT_FALSE(e->diags.has_errors()) << e->messages();
+    MnaSystem system(*e->circuit);
+    try {
+        solve_operating_point(system, {}, 0.0);
+        ADD_FAILURE() << "expected the operating point to fail";
+    } catch (const SimulationError& error) {
+        const std::string message = error.what();
+        EXPECT_NE(message.find("cannot be computed"), std::string::npos) << message;
+        EXPECT_NE(message.find("'b1'"), std::string::npos) << message;
+    }
+}
+
 TEST(BehaviouralSourceTransient, DrivenRcWithCubicLeak_MatchesRungeKutta) {
     Table table = simulate(R"(nonlinear rc
 V1 in 0 SIN(0 2 1k)

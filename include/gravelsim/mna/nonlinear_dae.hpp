@@ -1,5 +1,6 @@
 #pragma once
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -7,6 +8,15 @@
 #include "gravelsim/mna/mna_system.hpp"
 
 namespace gravelsim {
+
+// What the nonlinear equations cannot do: an element's value or derivative
+// is not finite at the x asked for (a Newton iterate may recover from it),
+// or the network holds what the nonlinear path does not support. The
+// analyses turn it into their SimulationError.
+class NonlinearNetworkError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
 
 // The equations of a network with nonlinear elements,
 //     G x + C x' + F_nl(x, t) = B(t),
@@ -31,8 +41,8 @@ public:
 
     // r = G x + C x' + F_nl(x, t) - scale * B(t); `scale` < 1 is DC source stepping.
     // With `with_jacobian`, the elements' derivatives at x are loaded too,
-    // for jacobian(). Throws SimulationError naming the element if its F is
-    // not finite at x.
+    // for jacobian(). Throws NonlinearNetworkError naming the element if its
+    // F is not finite at x.
     void residual(const SourceContext& ctx, std::span<const double> x, std::span<const double> xdot,
                   std::span<double> r, double scale = 1.0, bool with_jacobian = true);
     // The values on the pattern of G + dF_nl/dx(x, t) + cj (C + dQ_nl/dx), after a
