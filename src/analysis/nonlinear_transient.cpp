@@ -247,7 +247,13 @@ private:
         }
         Eigen::SparseMatrix<double> a(columns_, columns_);
         a.setFromTriplets(entries.begin(), entries.end());
-        lu_.compute(a);
+        // The block's pattern is the DAE's, fixed for the run (explicit zeros
+        // kept): its ordering is computed once, for every output row and root.
+        if (!analysed_) {
+            lu_.analyzePattern(a);
+            analysed_ = true;
+        }
+        lu_.factorize(a);
         return lu_.info() == Eigen::Success;
     }
 
@@ -268,6 +274,7 @@ private:
     int columns_ = 0, rows_ = 0;
     std::vector<double> values_;
     Eigen::SparseLU<Eigen::SparseMatrix<double>> lu_;
+    bool analysed_ = false;
 };
 
 class NonlinearRun {

@@ -50,8 +50,9 @@ public:
         : Element(std::move(name), loc), anode_(anode), cathode_(cathode), junction_(junction), p_(p),
           vte_(p.n * thermal_voltage), knee_(matched_breakdown(p_, vte_)),
           critical_(vte_ * std::log(vte_ / (std::numbers::sqrt2 * p_.is))) {
-        // Depletion charge above FC VJ continues as a parabola with matching slope (ngspice's F1 F2 F3).
-        f1_ = p_.vj * (1 - std::pow(1 - p_.fc, 1 - p_.m)) / (1 - p_.m);
+        // Depletion charge above FC VJ continues as a parabola with matching
+        // slope (ngspice's F2 F3; F1, the charge's offset, is not needed:
+        // only dQ/dvd enters the equations).
         f2_ = std::pow(1 - p_.fc, 1 + p_.m);
         f3_ = 1 - p_.fc * (1 + p_.m);
     }
@@ -76,7 +77,7 @@ public:
         double charge_current = 0.0;
         if (!s.xdot.empty() && has_charge()) {
             double c = 0;
-            capacitance(vd, id, gd, c);
+            capacitance(vd, gd, c);
             charge_current = c * (s.rate(junction_) - s.rate(cathode_));
         }
         return id + charge_current;
@@ -106,7 +107,7 @@ private:
 
     // dQ/dvd: depletion plus diffusion (TT dId/dvd), and its own slope
     // d2Q/dvd2 (dC/dvd; the diffusion part from d(gd)/dvd of the region's law).
-    void capacitance(double vd, double /*id*/, double gd, double& c, double* slope = nullptr) const {
+    void capacitance(double vd, double gd, double& c, double* slope = nullptr) const {
         double depletion = 0.0, depletion_slope = 0.0;
         if (p_.cjo > 0) {
             if (vd < p_.fc * p_.vj) {
@@ -155,7 +156,7 @@ private:
                 // d/dvd of C(vd) vd' (the charge current's dependence on vd itself).
                 auto rate = [&](Unknown u) { return u == ground ? 0.0 : at.xdot[static_cast<std::size_t>(u)]; };
                 double c = 0, slope = 0;
-                capacitance(vd, id, gd, c, &slope);
+                capacitance(vd, gd, c, &slope);
                 g += slope * (rate(junction_) - rate(cathode_));
             }
             out.set_jacobian(0, g);
@@ -165,7 +166,7 @@ private:
         }
         if (out.wants_charges() && has_charge()) {
             double c = 0;
-            capacitance(vd, id, gd, c);
+            capacitance(vd, gd, c);
             out.set_charge_jacobian(0, c);
             out.set_charge_jacobian(1, -c);
             out.set_charge_jacobian(2, -c);
@@ -201,7 +202,7 @@ private:
     double vte_;
     double knee_;
     double critical_;  // ngspice's Vcrit = Vte ln(Vte / (sqrt 2 IS))
-    double f1_ = 0, f2_ = 1, f3_ = 1;
+    double f2_ = 1, f3_ = 1;
 };
 
 }  // namespace

@@ -100,7 +100,7 @@ NonlinearDae::NonlinearDae(const MnaSystem& system) : system_(system), pattern_(
 }
 
 void NonlinearDae::load(double t, std::span<const double> x, std::span<const double> xdot, bool operating_point,
-                        bool with_jacobian) {
+                        bool with_jacobian, std::span<double> f_rate) {
     std::fill(f_.begin(), f_.end(), 0.0);
     LoadPoint at{t, x, operating_point, operating_point ? std::span<const double>{} : xdot};
     // A transient residual needs the charges' slopes (dQ/dt = dQ/dx x'), a DC one does not.
@@ -108,7 +108,7 @@ void NonlinearDae::load(double t, std::span<const double> x, std::span<const dou
     for (std::size_t i = 0; i < loads_.size(); ++i) {
         at.modes = modes_of(i);
         std::span<double> entries(jacobian_.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
-        LoadOutput out = with_jacobian ? LoadOutput(f_, entries) : LoadOutput(f_);
+        LoadOutput out = with_jacobian ? LoadOutput(f_, entries, f_rate) : LoadOutput(f_);
         if (charges || (with_jacobian && has_charges_))
             out.ask_charges({charge_jacobian_.data() + first_charge_[i], first_charge_[i + 1] - first_charge_[i]});
         loads_[i]->load(at, out);
@@ -177,31 +177,13 @@ void NonlinearDae::residual_rate(double t, std::span<const double> x, std::span<
     ctx.derivative = 1;
     system_.sources(ctx, out);
     std::vector<double> f_rate(size(), 0.0);
-    std::fill(f_.begin(), f_.end(), 0.0);
-    LoadPoint at{t, x, false};
-    for (std::size_t i = 0; i < loads_.size(); ++i) {
-        at.modes = modes_of(i);
-        std::span<double> entries(jacobian_.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
-        LoadOutput load_out(f_, entries, f_rate);
-        if (has_charges_)
-            load_out.ask_charges({charge_jacobian_.data() + first_charge_[i], first_charge_[i + 1] - first_charge_[i]});
-        loads_[i]->load(at, load_out);
-    }
+    load(t, x, {}, false, true, f_rate);
     for (std::size_t i = 0; i < out.size(); ++i) out[i] = f_rate[i] - out[i];
 }
 
 LinearDae NonlinearDae::linearised(double t, std::span<const double> x) {
-    // The charges' slopes at x are the small-signal capacitances.
-    std::fill(f_.begin(), f_.end(), 0.0);
-    LoadPoint at{t, x, true};
-    for (std::size_t i = 0; i < loads_.size(); ++i) {
-        at.modes = modes_of(i);
-        std::span<double> entries(jacobian_.data() + first_entry_[i], first_entry_[i + 1] - first_entry_[i]);
-        LoadOutput out(f_, entries);
-        if (has_charges_)
-            out.ask_charges({charge_jacobian_.data() + first_charge_[i], first_charge_[i + 1] - first_charge_[i]});
-        loads_[i]->load(at, out);
-    }
+    // With the Jacobian, the charges' slopes at x come too: the small-signal capacitances.
+    load(t, x, {}, true, true);
     std::vector<double> values(nonzeros());
     jacobian(0.0, values);
     std::vector<double> capacitance(pattern_.c_values());

@@ -68,8 +68,10 @@ public:
     [[nodiscard]] LinearDae linearised(double t, std::span<const double> x);
 
 private:
+    // The elements at (t, x, x'), with their Jacobians where asked, and
+    // dF/dt into `f_rate` where it is not empty.
     void load(double t, std::span<const double> x, std::span<const double> xdot, bool operating_point,
-              bool with_jacobian);
+              bool with_jacobian, std::span<double> f_rate = {});
 
     const MnaSystem& system_;
     LinearDae pattern_;
