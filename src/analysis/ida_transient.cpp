@@ -37,10 +37,14 @@ using sundials::check;
 constexpr double ida_rtol_per_reltol = 1e-4;
 
 // An unknown's absolute tolerance is at most this times rtol times its peak.
-// At default options (rtol 1e-7) that binds below 0.1 V, 10 uA: a signal
+// At default options (rtol 1e-7) that binds below 33 mV, 3.3 uA: a signal
 // of 0.27 mV at 1.2 GHz behind 1 Gohm, 4 % off its own peak with vntol
-// alone, comes within 2e-5 of a tight ngspice run.
-constexpr double peak_tolerance = 1000.0;
+// alone, comes within 2e-5 of a tight ngspice run. 1000 (a local error of
+// 1e-4 of the peak per step) let a 3.4 mV RC output, integrating a damped
+// 62 kHz sine over 2000 steps, drift 1.2e-3 of its peak from the closed
+// form (difftest seed 5028); 300 gives 3.0e-4, for 11 % more steps on the
+// half car and none on the 10^4-mass chain.
+constexpr double peak_tolerance = 300.0;
 
 // An algebraic unknown's absolute tolerance in IDAS's Newton test, in units
 // of vntol or abstol.

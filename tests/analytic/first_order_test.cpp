@@ -1,10 +1,11 @@
 // First-order networks against their exact exponentials: an RC charged
 // through a fast ramp, an RC discharging its initial charge (UIC), and the
-// current rise of an RL.
+// current rise of an RL, a small RC output integrating a damped sine.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -70,6 +71,38 @@ C1 out 0 1u
     EXPECT_LT(err_i, 1e-3);
     EXPECT_LT(err_ic, 1e-3);
     EXPECT_LT(err_iv, 1e-3);
+}
+
+// y' = (u - y)/tau, y(0) = 0, driven by u = A e^{-theta t} sin(w t) =
+// Im(A e^{s t}) with s = -theta + jw: the forced part Im(A e^{st}/(1 + s tau))
+// less its value at t = 0 decaying as e^{-t/tau}.
+double damped_sine_response(double t, double tau, double a, double w, double theta) {
+    const std::complex<double> s(-theta, w);
+    const std::complex<double> gain = a / (1.0 + s * tau);
+    return std::imag(gain * std::exp(s * t)) - std::imag(gain) * std::exp(-t / tau);
+}
+
+TEST(AnalyticRc, SmallOutputOfDampedSine_DoesNotDriftOverThousandsOfSteps) {
+    // difftest seed 5028: the 3.4 mV output of a 0.96 ms RC fed a 62 kHz
+    // damped sine; at a local error of 1e-4 of its peak per step it
+    // drifted 1.2e-3 of the peak over ~2000 steps there (a VCCS-driven RL
+    // beside it), 5.0e-4 over ~500 steps alone, as here.
+    const double r = 58.2, c = 5.533e-6 + 1.099e-5, a = -0.6495, w = 2 * M_PI * 61800.0, theta = 5445.0;
+    Table table = simulate(R"(RC fed a damped sine
+V1 1 0 DC 0 SIN(0 -0.6495 61800 0 5445)
+V2 3 0 DC 0
+R1 1 2 58.2
+C1 2 3 5.533u
+C2 2 0 10.99u
+.tran 0.515147u 0.3673m
+.print tran v(2)
+.end
+)");
+    std::vector<double> exact;
+    for (double t : table.values("time")) exact.push_back(damped_sine_response(t, r * c, a, w, theta));
+    const double err = relative_error(table, "v(2)", exact);
+    std::printf("[ accuracy ] RC fed a damped sine: v(2) %.3g of peak\n", err);
+    EXPECT_LT(err, 3e-4);  // 2.0e-4 measured; 5.0e-4 at the old 1e-4 per step
 }
 
 TEST(AnalyticRc, DischargeFromInitialCharge_MatchesExponential) {

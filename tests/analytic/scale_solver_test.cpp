@@ -1,13 +1,14 @@
 // The dense and the sparse (KLU) linear solvers give the same waveforms on
 // the same networks, and the sparse DC operating point equals a dense solve
-// of the same G: only rounding may differ (1e-10 of the peak).
+// of the same G: only rounding may differ (1e-9 of the peak: the same step
+// sequence, residual for residual, on the 100-section chain leaves 1.7e-10).
 //
 // Over a long run the two are the same only to the integration tolerance:
 // their rounding differences (1e-13 of the peak after 40 ms on the chain)
 // eventually flip one of IDA's discrete decisions (a Newton iteration more,
 // an error-test failure), after which the step sequences differ (2033
 // against 2008 steps over 1 s on the chain) and so do the waveforms, by
-// about the local error (1e-7 of the peak). So the 1e-10 check covers the
+// about the local error (1e-7 of the peak). So the 1e-9 check covers the
 // first 50 ms, and the whole second is checked at 1e-5.
 #include <gtest/gtest.h>
 
@@ -27,7 +28,7 @@
 namespace gravelsim {
 namespace {
 
-constexpr double same_to = 1e-10;
+constexpr double same_to = 1e-9;
 
 std::string read_scale_netlist(const std::string& file) {
     std::ifstream in(std::filesystem::path(GRAVELSIM_TEST_DATA_DIR) / "scale" / file);

@@ -14,6 +14,13 @@ Converged means default and tight agree to half the tolerance, or else a
 tighter run (tmax = tstep/250) agrees with the tight one to half the
 tolerance and gravelsim is off it too; agreeing with the tighter run is a
 pass, a failed or unconverged tighter run "undecided".
+
+Nor does a reference started off its own operating point: ngspice holds an
+.ic node by a 1e10 S Norton source, whose rounding can leave a current of
+microamperes in an inductor that KCL says carries none (seed 5096: i(l2) =
+-2.2e-6 A at t = 0 for the exact 0, then ringing undamped). Where the
+holds have an exact operating point and ngspice's t = 0 is off it, a
+"wrong" is judged again against ngspice started there under uic.
 """
 
 from __future__ import annotations
@@ -22,8 +29,11 @@ import shutil
 import tempfile
 from dataclasses import dataclass
 
+import numpy as np
+
 import compare
 import gravelsim
+import mna
 import ngspice
 from circuit import Circuit
 
@@ -143,6 +153,66 @@ def judge(c: Circuit, gs, ng, d: str, timeout: float, always_tight: bool = False
                    note=f"tight and tighter ngspice agree to {spread.worst_error:.1e}{ladder}")
 
 
+def exact_hold_start(c: Circuit) -> Circuit | None:
+    """c started under uic from its exact held operating point (IC= on
+    every C and L, .ic on every node), or None without holds or without an
+    exact held operating point."""
+    if c.uic or not c.node_ics:
+        return None
+    op = mna.held_op(c)
+    if op is None:
+        return None
+    v, i = op
+    volt = lambda n: 0.0 if n == "0" else v[n]
+    s = c.copy()
+    s.uic = True
+    s.node_ics = dict(v)
+    for e in s.elements:
+        if e.kind == "C":
+            e.ic = volt(e.nodes[0]) - volt(e.nodes[1])
+        elif e.kind == "L":
+            e.ic = i[e.name.lower()]
+    return s
+
+
+def start_offset(s: Circuit, ng) -> tuple[str, float]:
+    """How far ngspice's t = 0 point (ng, a run of c) is from the exact held
+    start s, as the worst probe and its error over max(peak, floor)."""
+    worst = ("", 0.0)
+    exact = {f"v({n})": x for n, x in s.node_ics.items()}
+    exact.update({f"i({e.name.lower()})": e.ic for e in s.elements if e.kind == "L"})
+    for p, x in exact.items():
+        if p not in ng.signals or ng.time.size == 0 or ng.time[0] != 0.0:
+            continue
+        y = ng.signals[p]
+        scale = max(float(np.max(np.abs(y))), compare.FLOOR.get(p[0], 1e-9))
+        err = abs(float(y[0]) - x) / scale
+        if err > worst[1]:
+            worst = (p, err)
+    return worst
+
+
+def rejudge_from_exact_hold(c: Circuit, gs, ng, d: str, timeout: float, v: Verdict) -> Verdict:
+    """A "wrong" verdict judged again against ngspice started from the exact
+    held operating point, where ngspice's own start is off it."""
+    s = exact_hold_start(c)
+    if s is None:
+        return v
+    probe, off = start_offset(s, ng)
+    if off <= compare.TOLERANCE:
+        return v
+    ng_s = ngspice.run(s, d, timeout=timeout, name="exact_hold")
+    if not ng_s.ok:
+        return v
+    again = judge(s, gs, ng_s, d, timeout)
+    if again.outcome == "wrong":
+        return v
+    again.note = (f"ngspice's .ic hold started {off:.1e} off the exact held operating point "
+                  f"({probe} at t = 0); reference restarted there under uic"
+                  + (f"; {again.note}" if again.note else ""))
+    return again
+
+
 def evaluate(c: Circuit, binary: str, timeout: float = 60.0, always_tight: bool = False,
              check_invalid_gs: bool = True) -> Verdict:
     with Scratch() as d:
@@ -155,4 +225,7 @@ def evaluate(c: Circuit, binary: str, timeout: float = 60.0, always_tight: bool 
         gs = gravelsim.run(c.render(), binary, d, timeout)
         if gs.kind != "ok":
             return Verdict(gs.kind, gs.message)
-        return judge(c, gs, ng, d, timeout, always_tight)
+        v = judge(c, gs, ng, d, timeout, always_tight)
+        if v.outcome == "wrong":
+            v = rejudge_from_exact_hold(c, gs, ng, d, timeout, v)
+        return v

@@ -21,7 +21,7 @@ import mna
 import ngspice
 import waves
 from circuit import Circuit, Element, Waveform
-from evaluate import Scratch, Verdict, judge
+from evaluate import Scratch, Verdict, judge, rejudge_from_exact_hold
 
 
 @dataclass
@@ -67,6 +67,8 @@ class Oracle:
             if o != "wrong":
                 return Verdict(o, gs.message)
             v = judge(c, gs, ng, d, self.timeout)
+            if v.outcome == "wrong":
+                v = rejudge_from_exact_hold(c, gs, ng, d, self.timeout, v)
             return v if v.outcome == "wrong" else None
 
 

@@ -119,3 +119,30 @@ def dc_op(c: Circuit):
     v = {n: float(x[i]) for i, n in enumerate(nodes)}
     i = {name.lower(): float(x[len(nodes) + k]) for k, name in enumerate(branches)}
     return v, i
+
+
+def held_op(c: Circuit):
+    """The operating point with each .ic node held by an ideal source to
+    ground, as (node voltages, branch currents); None if that system is
+    singular (holds that fight each other or a source, which ngspice
+    resolves by its finite hold conductance)."""
+    try:
+        A, rhs, nodes, branches = _matrix(c, "dc")
+    except (KeyError, ZeroDivisionError):
+        return None
+    ni = {n: i for i, n in enumerate(nodes)}
+    held = [n for n in c.node_ics if n in ni]
+    n0, m = A.shape[0], len(held)
+    B = np.zeros((n0 + m, n0 + m))
+    B[:n0, :n0] = A
+    r = np.concatenate([rhs, np.zeros(m)])
+    for k, n in enumerate(held):
+        B[ni[n], n0 + k] = 1.0
+        B[n0 + k, ni[n]] = 1.0
+        r[n0 + k] = c.node_ics[n]
+    if _singular(B):
+        return None
+    x = np.linalg.solve(B, r)
+    v = {n: float(x[i]) for i, n in enumerate(nodes)}
+    i = {name.lower(): float(x[len(nodes) + k]) for k, name in enumerate(branches)}
+    return v, i
