@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include <Eigen/Dense>
 #include <Eigen/SparseLU>
@@ -174,6 +175,25 @@ std::string joined_list(const std::vector<std::string>& items) {
 // linear in it), gives the limit to rounding of the network itself.
 constexpr double hold_resistance_fraction = 1e-5;
 
+// The first state (an unknown with a capacitance or inductance in its
+// column) that has no limit as the hold resistance goes to zero: halving
+// that resistance nearly doubles it (the hold's current, flowing in the
+// source that wins, sensed by a CCVS or CCCS into an inductor or a
+// capacitor), where a convergent state moves by O(resistance).
+std::optional<Unknown> unbounded_state(const MnaSystem& system, const std::vector<double>& soft,
+                                       const std::vector<double>& softer) {
+    const Eigen::SparseMatrix<double> c = system.c_matrix();
+    for (Eigen::Index j = 0; j < c.outerSize(); ++j) {
+        bool state = false;
+        for (Eigen::SparseMatrix<double>::InnerIterator it(c, j); it; ++it) state = state || it.value() != 0.0;
+        if (!state) continue;
+        const auto k = static_cast<std::size_t>(j);
+        const double size = std::max(std::abs(soft[k]), std::abs(softer[k]));
+        if (size > 1e-9 && std::abs(soft[k] - softer[k]) > 0.1 * size) return static_cast<Unknown>(j);
+    }
+    return std::nullopt;
+}
+
 }  // namespace
 
 std::vector<double> solve_operating_point(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
@@ -224,6 +244,18 @@ HeldOperatingPoint solve_held_operating_point(const MnaSystem& system, const std
             OperatingPointSolve soft = solve_with_holds(system, held, t, eps);
             OperatingPointSolve softer = solve_with_holds(system, held, t, 2 * eps);
             if (soft.ok && softer.ok) {
+                if (const auto state = unbounded_state(system, soft.x, softer.x)) {
+                    std::vector<std::string> holds;
+                    for (const auto& ic : held)
+                        holds.push_back(fmt::format("{}={:g}", system.circuit().unknown_name(ic.node), ic.value));
+                    throw SimulationError(fmt::format(
+                        "the DC operating point has no limit: the .ic holds {} conflict with the sources, and the "
+                        "current of a hold that a source overrides (unbounded as the hold's resistance goes to zero; "
+                        "ngspice's 1e10 S makes it 1e10 A per volt of conflict) reaches {}, a state, through the "
+                        "network (a source controlled by that current); remove the conflicting .ic values, or use "
+                        "'.tran ... uic' to start from them instead",
+                        joined_list(holds), system.circuit().unknown_name(*state)));
+                }
                 for (std::size_t i = 0; i < soft.x.size(); ++i) soft.x[i] = 2 * soft.x[i] - softer.x[i];
                 return {std::move(soft.x), true, std::move(warnings)};
             }

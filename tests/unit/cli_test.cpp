@@ -231,6 +231,23 @@ TEST_F(CliTest, HoldOnANodeAnInductorShorts_ExitsOneNamingTheHoldAndTheInductor)
     EXPECT_FALSE(fs::exists(csv));
 }
 
+// The hold that V1 overrides carries a current without a limit (1e10 A per
+// volt in ngspice); H1 turns it into the voltage across C2 and the current
+// of L1 (difftest seed 9033: ngspice starts L1 at 1.7e8 A).
+TEST_F(CliTest, OverriddenHoldWhoseCurrentReachesAState_ExitsOneNamingTheState) {
+    auto netlist = write("held_sensed.cir", "hold current sensed\nV1 1 0 DC 0\nR1 1 2 25\nC1 2 0 31n\n"
+                                            "H1 4 0 V1 4.4\nC2 4 0 10n\nR3 4 5 108\nL1 5 0 8.6u\n"
+                                            ".ic v(1)=0.41\n.tran 72n 7u\n.end\n");
+    const fs::path csv = dir_ / "out.csv";
+    Outcome o = run({"run", netlist.string(), "-o", csv.string()});
+    EXPECT_EQ(o.exit_code, 1) << o.err;
+    EXPECT_NE(o.err.find("the DC operating point has no limit: the .ic holds v(1)=0.41 conflict with the sources"),
+              std::string::npos)
+        << o.err;
+    EXPECT_NE(o.err.find("reaches v(4), a state"), std::string::npos) << o.err;
+    EXPECT_FALSE(fs::exists(csv));
+}
+
 TEST_F(CliTest, HoldOnASourcesNode_WarnsAndRuns) {
     auto netlist = write("held_source.cir", "hold on a source\nV1 1 0 DC 1\nR1 1 2 1k\nC1 2 0 1u\n"
                                             ".ic v(1)=2\n.tran 10u 1m\n.end\n");

@@ -217,6 +217,9 @@ def evaluate(c: Circuit, binary: str, timeout: float = 60.0, always_tight: bool 
              check_invalid_gs: bool = True) -> Verdict:
     with Scratch() as d:
         ng = ngspice.run(c, d, timeout=timeout)
+        if ng.ok and (state := mna.hold_dependent(c)):
+            ng = ngspice.NgResult(False, f"ngspice's start depends on its 1e10 S .ic hold: an overridden "
+                                         f"hold's current reaches {state}")
         if not ng.ok:
             v = Verdict("invalid", ng.message)
             if check_invalid_gs:

@@ -146,3 +146,44 @@ def held_op(c: Circuit):
     v = {n: float(x[i]) for i, n in enumerate(nodes)}
     i = {name.lower(): float(x[len(nodes) + k]) for k, name in enumerate(branches)}
     return v, i
+
+
+def _norton_held(c: Circuit, g: float):
+    A, rhs, nodes, branches = _matrix(c, "dc")
+    ni = {n: i for i, n in enumerate(nodes)}
+    for n, v in c.node_ics.items():
+        if n in ni:
+            A[ni[n], ni[n]] += g
+            rhs[ni[n]] += g * v
+    x = np.linalg.solve(A, rhs)
+    return {n: float(x[i]) for i, n in enumerate(nodes)}, \
+        {name.lower(): float(x[len(nodes) + k]) for k, name in enumerate(branches)}
+
+
+def hold_dependent(c: Circuit) -> str:
+    """Where .ic holds conflict with the sources (no exact held operating
+    point), whether the state ngspice starts from depends on its hold
+    conductance: the overridden hold's current (1e10 A per volt) reaching an
+    inductor current or a capacitor voltage through a controlled source. The
+    state that does (doubling the conductance nearly doubles it), or ''."""
+    if c.uic or not c.node_ics or held_op(c) is not None:
+        return ""
+    try:
+        (v1, i1), (v2, i2) = _norton_held(c, 1e10), _norton_held(c, 2e10)
+    except (KeyError, ZeroDivisionError, np.linalg.LinAlgError):
+        return ""
+    volt = lambda v, n: 0.0 if n == "0" else v[n]
+    for e in c.elements:
+        if e.kind == "C":
+            a = volt(v1, e.nodes[0]) - volt(v1, e.nodes[1])
+            b = volt(v2, e.nodes[0]) - volt(v2, e.nodes[1])
+            name = f"v({e.nodes[0]},{e.nodes[1]})"
+        elif e.kind == "L":
+            a, b = i1[e.name.lower()], i2[e.name.lower()]
+            name = f"i({e.name.lower()})"
+        else:
+            continue
+        size = max(abs(a), abs(b))
+        if size > 1e-6 and abs(a - b) > 0.1 * size:
+            return name
+    return ""
