@@ -15,6 +15,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "consistent_state.hpp"
+#include "peak_tolerance.hpp"
 #include "gravelsim/analysis/signal_history.hpp"
 #include "gravelsim/analysis/simulation_error.hpp"
 #include "gravelsim/analysis/stop_request.hpp"
@@ -36,15 +37,6 @@ using sundials::check;
 // (8e-5 against 2e-4 of the peak), for only ~2x the steps of rtol = reltol.
 constexpr double ida_rtol_per_reltol = 1e-4;
 
-// An unknown's absolute tolerance is at most this times rtol times its peak.
-// At default options (rtol 1e-7) that binds below 33 mV, 3.3 uA: a signal
-// of 0.27 mV at 1.2 GHz behind 1 Gohm, 4 % off its own peak with vntol
-// alone, comes within 2e-5 of a tight ngspice run. 1000 (a local error of
-// 1e-4 of the peak per step) let a 3.4 mV RC output, integrating a damped
-// 62 kHz sine over 2000 steps, drift 1.2e-3 of its peak from the closed
-// form (difftest seed 5028); 300 gives 3.0e-4, for 11 % more steps on the
-// half car and none on the 10^4-mass chain.
-constexpr double peak_tolerance = 300.0;
 
 // An algebraic unknown's absolute tolerance in IDAS's Newton test, in units
 // of vntol or abstol.
@@ -366,7 +358,7 @@ private:
             // as 1/L (a 60 nH inductor's current rate), so its Newton
             // tolerance is the unknown's over a thousandth of the output step.
             time_scale_[i] = i >= n0_ ? 1e-3 * tran_.tstep : 1.0;
-            floor_[i] = node ? 10.0 * spec_.options.vntol : 1000.0 * spec_.options.abstol;
+            floor_[i] = node ? voltage_floor_in_vntol * spec_.options.vntol : current_floor_in_abstol * spec_.options.abstol;
         }
         peaks_.assign(n_, 0.0);
         tuned_peaks_.assign(n_, 0.0);
@@ -408,16 +400,6 @@ private:
         if (retune) apply_tolerances(rtol_);
     }
 
-    // peak_tolerance for a signal well above its floor; near the floor,
-    // where an error of 1e-3 of the floor is already 1e-3 of the signal,
-    // ten times finer (100 rtol at 10 floors and below, log-linear up to
-    // 1000 floors): a 7.6 uV node and a 7 pA tank current were 1.1e-3 and
-    // 6e-3 of the floors off a tight ngspice run with peak_tolerance alone.
-    static double peak_factor(double peak, double floor) {
-        const double above = std::log10(std::max(peak / floor, 1.0));  // decades above the floor
-        const double share = std::clamp((above - 1.0) / 2.0, 0.0, 1.0);
-        return peak_tolerance * std::pow(10.0, share - 1.0);
-    }
 
     // The unknown whose kind (voltage or current) sets unknown i's
     // tolerance: i itself, or for a dummy derivative the unknown it differentiates.
