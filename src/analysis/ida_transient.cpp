@@ -4,6 +4,7 @@
 // output row projected onto the network's algebraic equations.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numeric>
 
@@ -66,6 +67,13 @@ struct CallbackState {
     std::string ida_message;  // the last message IDA's error handler produced
     std::vector<sunindextype> sparse_starts;
     std::vector<sunindextype> sparse_rows;
+    // The source corner IDA is stepping to, and where the sources' slopes
+    // before it are read: a step that ends on the corner must see the old
+    // slopes there, not the new ones rounding may give at the corner itself
+    // (the step before a PULSE edge failed its error test eight times).
+    double corner = std::numeric_limits<double>::infinity();
+    double corner_reach = 0.0;
+    double left_of_corner = 0.0;
     // The error weights' tolerances: they change during the run (each
     // unknown's absolute tolerance follows its peak), which IDASVtolerances
     // cannot do once stepping has begun in SUNDIALS 6.4, so the weights
@@ -98,7 +106,13 @@ int residual_callback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* 
     try {
         const auto n = state->dae.size();
         std::span<double> out(N_VGetArrayPointer(r), n);
-        state->sources.evaluate(t, state->history, 0, out);
+        if (std::abs(t - state->corner) <= state->corner_reach) {
+            state->sources.read_derivatives_at(state->left_of_corner);
+            state->sources.evaluate(t, state->history, 0, out);
+            state->sources.read_derivatives_at(std::nullopt);
+        } else {
+            state->sources.evaluate(t, state->history, 0, out);
+        }
         state->dae.residual_from({N_VGetArrayPointer(y), n}, {N_VGetArrayPointer(yp), n}, out);
         return 0;
     } catch (const std::exception& e) {
@@ -226,7 +240,8 @@ public:
           out_(n_, ctx_), out_rate_(n_, ctx_), id_(n_, ctx_),
           q_(std::max<std::size_t>(quadratures_, 1), ctx_), q_out_(std::max<std::size_t>(quadratures_, 1), ctx_),
           ida_(ctx_), sources_(sys, form), original_(form), state_{dae_, sources_, &history_, sys.circuit(), original_, n0_,
-                                                              {}, {}, {}, {}, 0.0, {}, {}, {}, {}, {}},
+                                                              {}, {}, {}, {}, std::numeric_limits<double>::infinity(), 0.0,
+                                                              0.0, 0.0, {}, {}, {}, {}, {}},
           consistent_(sys, form) {
         for (const auto& e : sys.circuit().elements()) {
             if (auto d = e->delay_spec()) history_.add_channel(*e, *d->sense, d->delay);
@@ -315,20 +330,28 @@ public:
             if (flag == IDA_TSTOP_RETURN && next_row_ < grid_.size()) {
                 // A source corner: restart at low order so the kink is not smeared.
                 accumulate_stats();
+                // IDA may stop an ulp short of a corner: one within rounding of it is passed.
+                while (next_break < breakpoints_.size() &&
+                       breakpoints_[next_break] <= reached + corner_tolerance(tran_.tstop))
+                    ++next_break;
+                // The restart takes the sources' slopes from after the corner:
+                // at the corner itself rounding can put a waveform in the piece
+                // before it (PULSE's TD + TR, tested as t - TD < TR), and a
+                // restart with the old slope failed its first steps' error
+                // test, then went on at first order (difftest seed 11107).
+                consistent_.read_derivatives_at(right_of_corner(reached, next_stop(next_break)));
                 restart(reached, original_.values(y_.data()));
+                const double first_step = initial_step(reached);
+                consistent_.read_derivatives_at(std::nullopt);
                 previous_restart_ = reached;
                 record_history(reached, y_.data(), yp_.data());
                 check(IDAReInit(mem, reached, y_.get(), yp_.get()), "IDAReInit");
-                check(IDASetInitStep(mem, initial_step(reached)), "IDASetInitStep");
+                check(IDASetInitStep(mem, first_step), "IDASetInitStep");
                 if (quadratures_ > 0) {
                     double tq = 0.0;
                     check(IDAGetQuad(mem, &tq, q_.get()), "IDAGetQuad");
                     check(IDAQuadReInit(mem, q_.get()), "IDAQuadReInit");
                 }
-                // IDA may stop an ulp short of a corner: one within rounding of it is passed.
-                while (next_break < breakpoints_.size() &&
-                       breakpoints_[next_break] <= reached + corner_tolerance(tran_.tstop))
-                    ++next_break;
                 set_stop(reached, next_break);
             }
         }
@@ -460,9 +483,16 @@ private:
         return std::min(h, 0.5 * std::sqrt(2.0 / norm));
     }
 
+    double next_stop(std::size_t next_break) const {
+        return next_break < breakpoints_.size() ? breakpoints_[next_break] : tran_.tstop;
+    }
+
     void set_stop(double t, std::size_t next_break) {
         double stop = next_break < breakpoints_.size() ? breakpoints_[next_break] : tran_.tstop;
         if (stop > t) check(IDASetStopTime(ida_.get(), stop), "IDASetStopTime");
+        state_.corner = next_break < breakpoints_.size() ? stop : std::numeric_limits<double>::infinity();
+        state_.corner_reach = corner_tolerance(tran_.tstop);
+        state_.left_of_corner = left_of_corner(stop, t);
     }
 
     void record_history(double t, std::span<const double> y, std::span<const double> yp) {

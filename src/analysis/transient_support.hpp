@@ -40,6 +40,12 @@ inline double left_of_corner(double corner, double previous) {
     return corner - std::min(1e-9 * std::abs(corner) + 1e-300, 1e-3 * (corner - previous));
 }
 
+// A time just after a source corner, before the next one (`following`):
+// where the sources' slopes after the corner are read.
+inline double right_of_corner(double corner, double following) {
+    return corner + std::min(1e-9 * std::abs(corner) + 1e-300, 1e-3 * (following - corner));
+}
+
 // Rows within this of a corner are at the corner (its time and the grid's
 // differ by rounding).
 inline double corner_tolerance(double tstop) { return 1e-12 * std::abs(tstop); }

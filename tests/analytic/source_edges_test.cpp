@@ -153,5 +153,54 @@ C1 out 0 0.2u
     EXPECT_LT(e.input_rows, 1e-6);
 }
 
+// A PULSE current source injected between two series inductors (L1 to
+// ground, L2 + L3 up to node 2, R1 || R2 from the 5.605 V source): one
+// state, the loop current i, with V1 - R i = (L1 + L2 + L3) i' + L1 I1'.
+// Between corners I1' is constant, so i relaxes exponentially towards
+// (V1 - L1 I1') / R. v(2) = V1 - R i is a few millivolts beside 5.6 V.
+// difftest seed 11107: at each restart on a corner and on each step ending
+// on one the sources' slope was read on the wrong side of the corner
+// (rounding puts TD + TR inside the rise), the first steps failed their
+// error test and the run went on at first order: v(2) 4.5e-3 of its peak off.
+TEST(AnalyticEdges, PulseCurrentIntoInductorCutset_SmallNodeMatchesClosedForm) {
+    const double v1 = 5.605, r = 1.0 / (1.0 / 163.3 + 1.0 / 1561.0), l1 = 0.09778, lt = l1 + 0.04235 + 0.8181;
+    const double td = 8.647e-5, tr = 5.565e-7, tf = 2.435e-6, pw = 8.93e-5, per = 2.16e-4, a = -5.111e-4;
+    Table table = simulate(R"(pulse current into an inductor cutset
+V1 1 0 DC 5.605
+R1 1 2 163.3
+R2 2 1 1561
+I1 0 3 DC 0 PULSE(0 -0.5111m 86.47u 0.5565u 2.435u 89.3u 216u)
+L1 3 0 0.09778
+L2 2 4 0.04235
+L3 4 3 0.8181
+.tran 7.14989u 3.339m
+.print tran v(2)
+.end
+)");
+    // The slope of I1 on each piece, and the pieces' starts.
+    std::vector<std::pair<double, double>> pieces = {{0.0, 0.0}};
+    for (double base = td; base < 3.339e-3; base += per) {
+        pieces.emplace_back(base, a / tr);
+        pieces.emplace_back(base + tr, 0.0);
+        pieces.emplace_back(base + tr + pw, -a / tf);
+        pieces.emplace_back(base + tr + pw + tf, 0.0);
+    }
+    const double tau = lt / r;
+    auto current = [&](double t) {
+        double i = v1 / r;  // the operating point: I1 = 0, the inductors shorts
+        for (std::size_t k = 0; k < pieces.size() && pieces[k].first < t; ++k) {
+            const double end = k + 1 < pieces.size() ? std::min(pieces[k + 1].first, t) : t;
+            const double target = (v1 - l1 * pieces[k].second) / r;
+            i = target + (i - target) * std::exp(-(end - pieces[k].first) / tau);
+        }
+        return i;
+    };
+    std::vector<double> exact;
+    for (double t : table.values("time")) exact.push_back(v1 - r * current(t));
+    const double err = max_abs_difference(table.values("v(2)"), exact) / peak_abs(exact);
+    std::printf("[ accuracy ] PULSE current into an inductor cutset: v(2) %.3g of peak\n", err);
+    EXPECT_LT(err, 1e-4);  // 7.1e-7 measured
+}
+
 }  // namespace
 }  // namespace gravelsim
