@@ -341,7 +341,7 @@ public:
         }
         std::size_t next_break = 0;
         set_stop(0.0, next_break);
-        make_consistent(0.0);
+        make_consistent(0.0, 0.0);
         set_stop(0.0, next_break);
         throw_if_stopped(stop, 0.0);
         while (next_row_ < grid_.size() && grid_[next_row_] <= 0.0) emit(sink, 0.0, y_.data(), yp_.data(), 0.0);
@@ -387,7 +387,9 @@ public:
                                               SUNKLU_REINIT_PARTIAL),
                           "SUNLinSol_KLUReInit");
                 }
-                make_consistent(reached);
+                // The sources' slopes from after the corner (ida_transient.cpp: rounding
+                // can put the corner itself inside the piece before it).
+                make_consistent(reached, right_of_corner(reached, next_stop(next_break)));
                 set_stop(reached, next_break);
             }
         }
@@ -459,8 +461,9 @@ private:
     // IDACalcIC: only the algebraic unknowns' rates, which the error test's
     // predictor reads (a 1 kHz source behind a resistor would otherwise
     // fail its first steps), are made those of the sources.
-    void make_consistent(double t) {
-        if (algebraic_rates(t)) {
+    // rates_at: where the algebraic unknowns' rates read the sources' slopes.
+    void make_consistent(double t, double rates_at) {
+        if (algebraic_.rates(rates_at, y_.data(), yp_.data())) {
             check(IDAReInit(ida_.get(), t, y_.get(), yp_.get()), "IDAReInit");
             structure_hint_.clear();
             return;
@@ -470,8 +473,6 @@ private:
             "across voltage sources, or an inductor in series with current sources, the network is index 2, which "
             "the nonlinear path does not reduce yet)";
     }
-
-    bool algebraic_rates(double t) { return algebraic_.rates(t, y_.data(), yp_.data()); }
 
     void set_stop(double t, std::size_t next_break) {
         const double stop = next_break < breakpoints_.size() ? breakpoints_[next_break] : tran_.tstop;
