@@ -404,9 +404,13 @@ private:
     // A switch changed state at t: the states carry on, the algebraic
     // unknowns jump to the new network's values, and IDAS restarts at low
     // order with a fresh factorisation.
-    void restart_after_event(double t, std::size_t next_break) {
+    void restart_after_event(double t, std::size_t& next_break) {
         accumulate_stats();
         ++stats_events_;
+        // An event on a source corner (a B source's kink where a PULSE
+        // ends) is that corner's restart too.
+        while (next_break < breakpoints_.size() && breakpoints_[next_break] <= t + corner_tolerance(tran_.tstop))
+            ++next_break;
         if (quadratures_ > 0) {
             double tq = 0.0;
             check(IDAGetQuad(ida_.get(), &tq, q_.get()), "IDAGetQuad");

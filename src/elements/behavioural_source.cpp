@@ -91,7 +91,7 @@ public:
     BehaviouralSource(std::string name, SourceLoc loc, Output output, Unknown a, Unknown b, Unknown branch,
                       expr::Program program, std::vector<Slot> slots, const char* kind)
         : Element(std::move(name), loc), output_(output), a_(a), b_(b), k_(branch), program_(std::move(program)),
-          slots_(std::move(slots)), kind_(kind) {
+          slots_(std::move(slots)), switching_count_(program_.switching_count()), kind_(kind) {
         plan();
     }
 
@@ -218,6 +218,23 @@ private:
         for (const Entry& e : entries_) out.emplace_back(e.row, e.col);
     }
 
+    // The expression's kinks and jumps (u(), abs, min/max, comparisons, ?:)
+    // as roots: the transient stops on each and restarts there, so that no
+    // step integrates across one and the result does not depend on the grid.
+    std::size_t root_count() const override { return switching_count_; }
+    void roots(const LoadPoint& at, std::span<double> g) const override {
+        constexpr std::size_t kInline = 16;
+        std::array<double, kInline> inline_values;
+        std::vector<double> heap;
+        std::span<double> values(inline_values.data(), std::min(slots_.size(), kInline));
+        if (slots_.size() > kInline) {
+            heap.resize(slots_.size());
+            values = heap;
+        }
+        fill_values(at.t, at.x, values);
+        program_.switching(values, g);
+    }
+
     void load(const LoadPoint& at, LoadOutput& out) const override {
         constexpr std::size_t kInline = 16;
         std::array<double, 2 * kInline> inline_storage;  // filled below; not zeroed on this hot path
@@ -262,6 +279,7 @@ private:
     std::vector<Slot> slots_;
     std::vector<Entry> entries_;
     std::optional<std::size_t> time_slot_;
+    std::size_t switching_count_ = 0;
     const char* kind_;
 };
 

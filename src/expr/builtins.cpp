@@ -57,6 +57,16 @@ void atan2_slopes(double y, double x, double& dy, double& dx) {
     dx = -y / r2;
 }
 
+// The switching functions (Builtin::switching).
+void at_zero(double x, double, double* g) { g[0] = x; }
+void at_zero_and_one(double x, double, double* g) {
+    g[0] = x;
+    g[1] = x - 1.0;
+}
+void at_tie(double a, double b, double* g) { g[0] = a - b; }
+// Zero at every integer, where floor, ceil and int step.
+void at_integers(double x, double, double* g) { g[0] = std::sin(std::numbers::pi * x); }
+
 // Lambdas rather than &std::sin: taking the address of standard library functions is unspecified.
 constexpr std::array kBuiltins{
     Builtin{"sin", [](double x) { return std::sin(x); }, nullptr, [](double x, double) { return std::cos(x); }},
@@ -78,19 +88,21 @@ constexpr std::array kBuiltins{
     Builtin{"log10", [](double x) { return std::log10(x); }, nullptr,
             [](double x, double) { return 1.0 / (x * std::numbers::ln10); }},
     Builtin{"sqrt", [](double x) { return std::sqrt(x); }, nullptr, [](double, double f) { return 0.5 / f; }},
-    Builtin{"abs", [](double x) { return std::fabs(x); }, nullptr, [](double x, double) { return sign_of(x); }},
-    Builtin{"min", nullptr, min_of, nullptr, min_slopes},
-    Builtin{"max", nullptr, max_of, nullptr, max_slopes},
+    Builtin{"abs", [](double x) { return std::fabs(x); }, nullptr, [](double x, double) { return sign_of(x); }, nullptr,
+            1, at_zero},
+    Builtin{"min", nullptr, min_of, nullptr, min_slopes, 1, at_tie},
+    Builtin{"max", nullptr, max_of, nullptr, max_slopes, 1, at_tie},
     Builtin{"pow", nullptr, [](double x, double y) { return std::pow(x, y); }, nullptr, power_slopes},
     Builtin{"pwr", nullptr, signed_power, nullptr, signed_power_slopes},
-    Builtin{"floor", [](double x) { return std::floor(x); }, nullptr, zero_slope},
-    Builtin{"ceil", [](double x) { return std::ceil(x); }, nullptr, zero_slope},
-    Builtin{"int", [](double x) { return std::trunc(x); }, nullptr, zero_slope},
-    Builtin{"sgn", sign_of, nullptr, zero_slope},
-    Builtin{"u", step_of, nullptr, zero_slope},
+    Builtin{"floor", [](double x) { return std::floor(x); }, nullptr, zero_slope, nullptr, 1, at_integers},
+    Builtin{"ceil", [](double x) { return std::ceil(x); }, nullptr, zero_slope, nullptr, 1, at_integers},
+    Builtin{"int", [](double x) { return std::trunc(x); }, nullptr, zero_slope, nullptr, 1, at_integers},
+    Builtin{"sgn", sign_of, nullptr, zero_slope, nullptr, 1, at_zero},
+    Builtin{"u", step_of, nullptr, zero_slope, nullptr, 1, at_zero},
     // d(uramp) = u, with ngspice's u(0) = 1/2.
-    Builtin{"uramp", ramp_of, nullptr, [](double x, double) { return step_of(x); }},
-    Builtin{"u2", clamp01, nullptr, [](double x, double) { return (x > 0 && x < 1) ? 1.0 : 0.0; }},
+    Builtin{"uramp", ramp_of, nullptr, [](double x, double) { return step_of(x); }, nullptr, 1, at_zero},
+    Builtin{"u2", clamp01, nullptr, [](double x, double) { return (x > 0 && x < 1) ? 1.0 : 0.0; }, nullptr,
+            2, at_zero_and_one},
 };
 
 }  // namespace

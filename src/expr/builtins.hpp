@@ -18,6 +18,12 @@ struct Builtin {
     double (*unary_slope)(double x, double fx) = nullptr;
     // The partial derivatives of a binary function: d/da and d/db at (a, b).
     void (*binary_slopes)(double a, double b, double& da, double& db) = nullptr;
+    // Where the function is not smooth: `switching_count` continuous
+    // functions of its arguments that change sign there (abs: x; u2: x and
+    // x - 1; min: a - b; floor: sin(pi x)), written by `switching` (b is 0
+    // for a one-argument function). The transient locates their roots.
+    std::size_t switching_count = 0;
+    void (*switching)(double a, double b, double* g) = nullptr;
     [[nodiscard]] int arity() const { return unary != nullptr ? 1 : 2; }
 };
 

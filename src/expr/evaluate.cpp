@@ -94,6 +94,19 @@ double Program::evaluate(std::span<const double> probe_values) const {
     return detail::execute(ops_, probe_values, stack.data());
 }
 
+std::size_t Program::switching_count() const { return detail::switching_count(ops_); }
+
+void Program::switching(std::span<const double> probe_values, std::span<double> out) const {
+    if (out.size() < switching_count()) return;
+    if (max_stack_ <= kInlineStack) {
+        std::array<double, kInlineStack> stack;
+        detail::execute(ops_, probe_values, stack.data(), out.data());
+        return;
+    }
+    std::vector<double> stack(max_stack_);
+    detail::execute(ops_, probe_values, stack.data(), out.data());
+}
+
 std::optional<double> evaluate_constant(const Node& root, Binder& binder, Diagnostics& diags) {
     // Checked on the tree, before compiling, so the binder never allocates a slot
     // for a probe that cannot be used.

@@ -13,9 +13,20 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double truth(bool b) { return b ? 1.0 : 0.0; }
 
+// A switching function within rounding of zero is zero: a quantity that
+// sits at the kink (abs(i(vs)) while no current flows) would otherwise
+// flip sign with the solver's last ulps at every step, a root each time.
+// IDAS reports entering an exact zero as a root and ignores leaving one,
+// so a kink that is crossed costs one restart, where it is entered.
+constexpr double kRoundingFloor = 1e-15;
+double switching_value(double g, double scale) {
+    return std::fabs(g) <= kRoundingFloor + 1e-12 * scale ? 0.0 : g;
+}
+
 }  // namespace
 
-double execute(std::span<const Program::Op> ops, std::span<const double> probe_values, double* stack) {
+double execute(std::span<const Program::Op> ops, std::span<const double> probe_values, double* stack,
+               double* switching) {
     using Code = Program::Op::Code;
     const auto table = builtins();
     std::size_t top = 0;  // values on the stack; stack[top - 1] is the top
@@ -24,17 +35,51 @@ double execute(std::span<const Program::Op> ops, std::span<const double> probe_v
             case Code::constant: stack[top++] = op.value; break;
             case Code::probe: stack[top++] = op.index < probe_values.size() ? probe_values[op.index] : kNaN; break;
             case Code::neg: stack[top - 1] = -stack[top - 1]; break;
-            case Code::not_: stack[top - 1] = truth(stack[top - 1] == 0.0); break;
-            case Code::call1: stack[top - 1] = table[op.index].unary(stack[top - 1]); break;
+            case Code::not_:
+                if (switching != nullptr) *switching++ = switching_value(stack[top - 1], 0.0);
+                stack[top - 1] = truth(stack[top - 1] == 0.0);
+                break;
+            case Code::call1: {
+                const Builtin& f = table[op.index];
+                if (switching != nullptr && f.switching_count > 0) {
+                    f.switching(stack[top - 1], 0.0, switching);
+                    for (std::size_t k = 0; k < f.switching_count; ++k)
+                        switching[k] = switching_value(switching[k], std::fabs(stack[top - 1]));
+                    switching += f.switching_count;
+                }
+                stack[top - 1] = f.unary(stack[top - 1]);
+                break;
+            }
             case Code::select:
                 // Pushed in order c, a, b.
                 top -= 2;
+                if (switching != nullptr) *switching++ = switching_value(stack[top - 1], 0.0);
                 stack[top - 1] = stack[top - 1] != 0.0 ? stack[top] : stack[top + 1];
                 break;
             default: {
                 --top;
                 double& a = stack[top - 1];
                 const double b = stack[top];
+                if (switching != nullptr) {
+                    switch (op.code) {
+                        case Code::lt: case Code::le: case Code::gt: case Code::ge: case Code::eq: case Code::ne:
+                            *switching++ = switching_value(a - b, std::fabs(a) + std::fabs(b));
+                            break;
+                        case Code::and_: case Code::or_:
+                            *switching++ = switching_value(a, 0.0);
+                            *switching++ = switching_value(b, 0.0);
+                            break;
+                        case Code::call2:
+                            if (const Builtin& f = table[op.index]; f.switching_count > 0) {
+                                f.switching(a, b, switching);
+                                for (std::size_t k = 0; k < f.switching_count; ++k)
+                                    switching[k] = switching_value(switching[k], std::fabs(a) + std::fabs(b));
+                                switching += f.switching_count;
+                            }
+                            break;
+                        default: break;
+                    }
+                }
                 switch (op.code) {
                     case Code::add: a = a + b; break;
                     case Code::sub: a = a - b; break;
@@ -58,6 +103,22 @@ double execute(std::span<const Program::Op> ops, std::span<const double> probe_v
         }
     }
     return top == 1 ? stack[0] : kNaN;
+}
+
+std::size_t switching_count(std::span<const Program::Op> ops) {
+    using Code = Program::Op::Code;
+    const auto table = builtins();
+    std::size_t count = 0;
+    for (const Program::Op& op : ops) {
+        switch (op.code) {
+            case Code::lt: case Code::le: case Code::gt: case Code::ge: case Code::eq: case Code::ne:
+            case Code::not_: case Code::select: ++count; break;
+            case Code::and_: case Code::or_: count += 2; break;
+            case Code::call1: case Code::call2: count += table[op.index].switching_count; break;
+            default: break;
+        }
+    }
+    return count;
 }
 
 std::size_t required_stack(std::span<const Program::Op> ops) {

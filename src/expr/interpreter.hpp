@@ -10,7 +10,15 @@ namespace gravelsim::expr::detail {
 
 // Runs `ops` on `stack`, which must hold at least required_stack(ops) values.
 // A probe slot outside `probe_values` reads as NaN rather than out of bounds.
-double execute(std::span<const Program::Op> ops, std::span<const double> probe_values, double* stack);
+// With `switching` (switching_count(ops) values), also writes the switching
+// functions of the program's non-smooth operations, in program order: a - b
+// of a comparison, each operand of and/or/not, the condition of ?:, and the
+// builtins' own (Builtin::switching).
+double execute(std::span<const Program::Op> ops, std::span<const double> probe_values, double* stack,
+               double* switching = nullptr);
+
+// How many switching functions execute writes for `ops`.
+std::size_t switching_count(std::span<const Program::Op> ops);
 
 // The deepest stack `ops` reach.
 std::size_t required_stack(std::span<const Program::Op> ops);

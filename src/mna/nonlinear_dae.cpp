@@ -217,6 +217,12 @@ bool NonlinearDae::cross_roots(std::span<const int> found) {
         std::span<int> modes(modes_.data() + first_mode_[i], first_mode_[i + 1] - first_mode_[i]);
         for (std::size_t k = first_root_[i]; k < first_root_[i + 1]; ++k) {
             if (found[k] == 0) continue;
+            // A load without modes roots where its equations stop being
+            // smooth (a kink of a B expression): that too is a restart.
+            if (modes.empty()) {
+                changed = true;
+                continue;
+            }
             const std::vector<int> before(modes.begin(), modes.end());
             loads_[i]->cross_root(k - first_root_[i], found[k], modes);
             changed = changed || !std::equal(before.begin(), before.end(), modes.begin());

@@ -233,6 +233,29 @@ Ix 0 m PULSE(0 1 0 1m 1m 0.1 100)
     return worst / e0;
 }
 
+// A comparator window, I = 1 mA while 0.5 < v(1) < 0.6 with v(1) = 1000 t,
+// charges C2 for exactly 0.1 ms: v(2) = 0.1 V (less the 1 Gohm bleed's
+// 1.5e-6). The output grid is the window's width, so a step can jump it:
+// before the expressions' comparisons were located as events the run saw
+// no current at all and ended at 0 V.
+TEST(BehaviouralSourceTransient, ComparatorWindow_IsLocatedAndChargesTheCapacitor) {
+    Table table = simulate(R"(comparator window
+V1 1 0 PWL(0 0 2m 2)
+B1 0 2 I={v(1) > 0.5 && v(1) < 0.6 ? 1m : 0}
+C2 2 0 1u
+R2 2 0 1G
+.tran 0.1m 2m
+.print tran v(2)
+.end
+)");
+    const double tau = 1e9 * 1e-6;
+    const double exact = 1e-3 * 1e9 * -std::expm1(-1e-4 / tau) * std::exp(-1.4e-3 / tau);
+    const double got = table.values("v(2)").back();
+    std::printf("[ accuracy ] comparator window: v(2) = %.9g, exact %.9g (%.3g off)\n", got, exact,
+                std::abs(got - exact) / exact);
+    EXPECT_NEAR(got, exact, 1e-4 * exact);  // 1.0e-5 measured
+}
+
 TEST(BehaviouralSourceTransient, UndampedDuffingOscillator_ConservesEnergyAtDefaultOptions) {
     // Measured 7.7e-4 (the velocity's 1 uV vntol is 1e-5 of its 0.1 peak).
     EXPECT_LT(duffing_energy_drift(""), 1e-3);

@@ -64,6 +64,12 @@ public:
     // gradient[k] = d value / d probe_values[k] for k < gradient.size().
     // Bit for bit the value evaluate() gives.
     double evaluate_with_gradient(std::span<const double> probe_values, std::span<double> gradient) const;
+    // The switching functions of the expression's non-smooth parts (a
+    // comparison's a - b, abs's argument, min's a - b, the condition of ?:,
+    // ...): continuous functions of the probes that change sign where the
+    // expression or its slope jumps. Their number is fixed by the program.
+    [[nodiscard]] std::size_t switching_count() const;
+    void switching(std::span<const double> probe_values, std::span<double> out) const;
     [[nodiscard]] bool is_constant() const { return uses_probes_ == false; }
     [[nodiscard]] const std::vector<std::size_t>& probe_slots() const { return slots_; }
 

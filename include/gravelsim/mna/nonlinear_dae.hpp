@@ -57,7 +57,8 @@ public:
     // crossing changes the modes.
     [[nodiscard]] std::size_t root_count() const { return first_root_.back(); }
     void roots(double t, std::span<const double> x, std::span<double> g) const;
-    // After IDAS reports roots (`found[k]` = +1 rising, -1 falling, 0 none): true if a mode changed.
+    // After IDAS reports roots (`found[k]` = +1 rising, -1 falling, 0 none): true if a mode changed
+    // or a load without modes crossed a kink of its equations (either way the run restarts).
     bool cross_roots(std::span<const int> found);
     // Every element's modes as its law gives them at x; true if one changed.
     bool settle_modes(double t, std::span<const double> x);
