@@ -48,6 +48,13 @@ constexpr double newton_slack = 1e3;
 // the small difference of two node voltages needs it).
 constexpr double influence_reach = 1e-3;
 
+// The share of an algebraic unknown's own tolerance that each step may use
+// of it through the states it is derived from: its error accumulates over
+// the steps (a current through a capacitor, the small difference of two
+// node voltages over 3.7 kohm, drifted 1.6e-3 of its peak at 1: difftest
+// seed 21257).
+constexpr double influence_share = 0.1;
+
 // The influence of the states on the algebraic unknowns is kept for
 // networks where it has at most this many entries (a dense k x n map).
 constexpr std::size_t max_influence_entries = 2'000'000;
@@ -158,7 +165,7 @@ int weights_callback(N_Vector y, N_Vector ewt, void* user) noexcept {
         for (const auto& [i, gain] : state->influence[j]) {
             const auto k = static_cast<std::size_t>(i);
             const double own = state->rtol * std::abs(values[k]) + state->accuracy[k];
-            asked = std::max(asked, gain / std::max(own, state->influence_floor[k]));
+            asked = std::max(asked, gain / (influence_share * std::max(own, state->influence_floor[k])));
         }
         const double feasible = 1.0 / std::max(state->rounding_floor[j], influence_reach * state->rtol * std::abs(values[j]));
         weights[j] = std::max(weights[j], std::min(asked, feasible));
@@ -264,6 +271,13 @@ public:
         check(IDASetUserData(mem, &state_), "IDASetUserData");
         rtol_ = spec_.options.reltol * ida_rtol_per_reltol;
         state_.influence = consistent_.influence(max_influence_entries);
+        // A dummy derivative is a rate: its tolerance in units of the
+        // unknown it differentiates means nothing as an accuracy to ask of
+        // the states (1e-12 A asked of a current's rate through a 6 nH
+        // inductor's 1.6e8 gain held a node to 3.6e-22 V: Newton could not
+        // converge, and a network at rest took 5 million steps).
+        for (auto& targets : state_.influence)
+            std::erase_if(targets, [this](const auto& target) { return static_cast<std::size_t>(target.first) >= n0_; });
         const bool suppress = set_error_test_mask();
         set_tolerances();
         check(IDAWFtolerances(mem, weights_callback), "IDAWFtolerances");
@@ -319,9 +333,10 @@ public:
             // IDASetMaxNumSteps limits the steps of one IDASolve call, and in
             // IDA_ONE_STEP mode every call is one step: the run counts them.
             if (++steps_taken > max_steps_) {
-                std::string reason = fmt::format("it needs more than {} steps ({})", max_steps_,
+                std::string reason = fmt::format("it needs more than {} steps ({}); {}", max_steps_,
                                                  spec_.options.max_steps_given ? ".options maxsteps"
-                                                                               : "the run's step budget; .options maxsteps raises it");
+                                                                               : "the run's step budget; .options maxsteps raises it",
+                                                 worst_unknowns());
                 throw SimulationError(fmt::format("transient analysis stopped at t = {:.9g} s: {}", reached, reason),
                                       reached, reason);
             }
