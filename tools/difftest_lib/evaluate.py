@@ -15,6 +15,12 @@ tighter run (tmax = tstep/250) agrees with the tight one to half the
 tolerance and gravelsim is off it too; agreeing with the tighter run is a
 pass, a failed or unconverged tighter run "undecided".
 
+Nor does ngspice where it is itself off: before a "wrong", an independent
+Radau IIA solution of the same equations (exact.py, converged by halving
+its step) decides, and gravelsim agreeing with it while the converged
+ngspice run does not is a pass (heldout seed 628: ngspice merges PWL
+corners 9 ps apart and is 1.9e-2 off; gravelsim 1.8e-4).
+
 Nor does a reference started off its own operating point: ngspice holds an
 .ic node by a 1e10 S Norton source, whose rounding can leave a current of
 microamperes in an inductor that KCL says carries none (seed 5096: i(l2) =
@@ -32,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 import compare
+import exact
 import gravelsim
 import mna
 import ngspice
@@ -124,9 +131,9 @@ def judge(c: Circuit, gs, ng, d: str, timeout: float, always_tight: bool = False
             return Verdict("pass", worst=gc.worst, error=gc.worst_error, reference="gear",
                            default_cmp=dc, tight_cmp=tc,
                            note=f"trapezoidal ngspice rings; tight Gear ngspice agrees{ladder}")
-        return Verdict("wrong", worst=tc.worst, error=tc.worst_error, reference="tight",
-                       default_cmp=dc, tight_cmp=tc,
-                       note=f"default and tight ngspice agree to {spread.worst_error:.1e}{ladder}")
+        return rejudge_against_exact(c, gs, tg, Verdict(
+            "wrong", worst=tc.worst, error=tc.worst_error, reference="tight", default_cmp=dc, tight_cmp=tc,
+            note=f"default and tight ngspice agree to {spread.worst_error:.1e}{ladder}"))
     tt = ngspice.run_tighter(c, d, rung, timeout)
     if not tt.ok:
         return Verdict("undecided", tt.message, worst=tc.worst, error=tc.worst_error,
@@ -148,9 +155,9 @@ def judge(c: Circuit, gs, ng, d: str, timeout: float, always_tight: bool = False
         return Verdict("pass", worst=gc.worst, error=gc.worst_error, reference="gear",
                        default_cmp=dc, tight_cmp=tc, tighter_cmp=ttc,
                        note=f"trapezoidal ngspice rings; tight Gear ngspice agrees{ladder}")
-    return Verdict("wrong", worst=ttc.worst, error=ttc.worst_error, reference="tighter",
-                   default_cmp=dc, tight_cmp=tc, tighter_cmp=ttc,
-                   note=f"tight and tighter ngspice agree to {spread.worst_error:.1e}{ladder}")
+    return rejudge_against_exact(c, gs, tt, Verdict(
+        "wrong", worst=ttc.worst, error=ttc.worst_error, reference="tighter", default_cmp=dc, tight_cmp=tc,
+        tighter_cmp=ttc, note=f"tight and tighter ngspice agree to {spread.worst_error:.1e}{ladder}"))
 
 
 def exact_hold_start(c: Circuit) -> Circuit | None:
@@ -211,6 +218,26 @@ def rejudge_from_exact_hold(c: Circuit, gs, ng, d: str, timeout: float, v: Verdi
                   f"({probe} at t = 0); reference restarted there under uic"
                   + (f"; {again.note}" if again.note else ""))
     return again
+
+
+def rejudge_against_exact(c: Circuit, gs, ng_tight, v: Verdict) -> Verdict:
+    """A "wrong" verdict judged again against the independent Radau IIA
+    solution (exact.py): a pass if gravelsim agrees with it and the
+    converged ngspice reference does not (ngspice itself is off)."""
+    if ng_tight is None or not ng_tight.ok:
+        return v
+    ref = exact.solve(c, gs.time, c.probes())
+    if not ref.ok:
+        return v
+    probes = c.probes()
+    mine = compare.compare(ref, gs, probes, skip_t0(c, gs), c)
+    theirs = compare.compare(ref, ng_tight, probes, skip_t0(c, gs), c, times=gs.time)
+    if not mine.ok or theirs.ok:
+        return v
+    return Verdict("pass", worst=mine.worst, error=mine.worst_error, reference="exact",
+                   default_cmp=v.default_cmp, tight_cmp=v.tight_cmp, tighter_cmp=v.tighter_cmp,
+                   note=f"converged ngspice is off an independent Radau IIA solution ({theirs.worst} "
+                        f"{theirs.worst_error:.1e}); gravelsim agrees with it ({mine.worst_error:.1e}); {v.note}")
 
 
 def evaluate(c: Circuit, binary: str, timeout: float = 60.0, always_tight: bool = False,

@@ -12,6 +12,11 @@ import gravelsim
 from evaluate import OUTCOMES
 
 
+def reference_name(reference: str) -> str:
+    """How a deciding reference reads: "tight ngspice", or the Radau IIA solution."""
+    return "the Radau IIA solution" if reference == "exact" else f"{reference} ngspice"
+
+
 def _clip(s: str, n: int) -> str:
     return s if len(s) <= n else s[: n - 3] + "..."
 
@@ -26,7 +31,7 @@ def write_netlist(path, c, verdict, seed, generator, shape, minimised):
         head.append(f"* gravelsim says: {verdict.message}")
     if verdict.outcome == "wrong":
         head.append(f"* worst signal {verdict.worst}: error {verdict.error:.3g} against "
-                    f"{verdict.reference} ngspice (tolerance 1e-3 of the peak)")
+                    f"{reference_name(verdict.reference)} (tolerance 1e-3 of the peak)")
     if verdict.note:
         head.append(f"* note: {verdict.note}")
     if minimised:
@@ -47,7 +52,7 @@ def progress_line(rec: dict, k: int, n: int) -> str:
         if rec.get("note"):
             extra += f"  ({rec['note']})"
     elif o == "wrong":
-        extra = f"{rec['worst']} {rec['error']:.2e} vs {rec['reference']} ngspice"
+        extra = f"{rec['worst']} {rec['error']:.2e} vs {reference_name(rec['reference'])}"
     else:
         extra = _clip(rec["message"], 90)
     if "minimised_elements" in rec:
@@ -126,7 +131,7 @@ def summary_text(s: dict, records: list[dict], wall: float) -> str:
     w = s["worst_pass"]
     if w:
         L.append(f"worst error among passes: {w['error']:.2e} (seed {w['seed']}, {w['signal']}, "
-                 f"{w['reference']} ngspice)")
+                 f"{reference_name(w['reference'])})")
     bad = [r for r in records if r["outcome"] not in ("pass", "invalid")]
     if bad:
         L.append("")
