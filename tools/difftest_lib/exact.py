@@ -211,7 +211,7 @@ def _integrate(eq: Equations, x0: np.ndarray, stops: list[float], hmax: float):
     spread = np.kron(RADAU_A, np.eye(n))
     out = [x0.copy()]
     x = x0.copy()
-    cache: dict[float, np.ndarray] = {}
+    cache: dict[float, np.ndarray] = {}  # the stage matrix per step length
     for t0, t1 in zip(stops[:-1], stops[1:]):
         span = t1 - t0
         if span <= 0:
@@ -219,16 +219,20 @@ def _integrate(eq: Equations, x0: np.ndarray, stops: list[float], hmax: float):
             continue
         m = max(1, math.ceil(span / hmax))
         h = span / m
-        key = float(np.float32(h))
-        inv = cache.get(key)
-        if inv is None:
-            inv = np.linalg.inv(lhs_c + h * np.kron(RADAU_A, eq.G))
-            cache[key] = inv
+        key = h
+        if key not in cache:
+            cache[key] = lhs_c + h * np.kron(RADAU_A, eq.G)
+        M = cache[key]
         for s in range(m):
             ts = t0 + s * h
             B = np.concatenate([eq.b(ts + ci * h) for ci in RADAU_C])
             rhs = lhs_c @ np.tile(x, 3) + h * (spread @ B)
-            X = inv @ rhs
+            # LU with partial pivoting at every step, not an inverse formed
+            # once, which loses more where the condition nears 1e16. Where
+            # even this is lost (a 6 Gohm leak under 3e5 V beside 0.2 nF,
+            # main seed 31229), halving the step changes the answer and the
+            # solution is refused as not converged.
+            X = np.linalg.solve(M, rhs)
             x = X[2 * n:]
         out.append(x.copy())
     return out
@@ -277,8 +281,12 @@ def solve(c: Circuit, times: np.ndarray, probes: list[str], timeout_steps: int =
         at = {t: x for t, x in zip(stops, xs)}
         results.append({p: np.array([eq.probe(at[stop_of(float(t))], p) for t in times]) for p in probes})
     coarse, fine = results
+    # Rounding sets a floor of its own: 1e-12 of the network's largest
+    # voltage (or current), a 3e5 V node's 3e-7 V.
+    largest = {k: max((float(np.max(np.abs(fine[p]))) for p in probes if p[0] == k), default=0.0) for k in "vi"}
     for p in probes:
         scale = max(float(np.max(np.abs(fine[p]))), 1e-5 if p.startswith("v(") else 1e-9)
-        if float(np.max(np.abs(coarse[p] - fine[p]))) > CONVERGED * scale:
+        allowed = max(CONVERGED * scale, 1e-12 * largest[p[0]])
+        if float(np.max(np.abs(coarse[p] - fine[p]))) > allowed:
             return ExactResult(False, f"not converged ({p})")
     return ExactResult(True, "", np.asarray(times, dtype=float), fine)
