@@ -249,6 +249,10 @@ def solve(c: Circuit, times: np.ndarray, probes: list[str], timeout_steps: int =
         return ExactResult(False, f"no operating point: {exc}")
     if not np.isfinite(x0).all():
         return ExactResult(False, "no operating point")
+    if all(e.waveform is None for e in c.elements):
+        # Constant sources from the operating point: the network stays there.
+        return ExactResult(True, "", np.asarray(times, dtype=float),
+                           {p: np.full(len(times), eq.probe(x0, p)) for p in probes})
     tstop = float(times[-1])
     breaks = set()
     for e in c.elements:
