@@ -345,10 +345,7 @@ public:
             if (flag == IDA_TSTOP_RETURN && next_row_ < grid_.size()) {
                 // A source corner: restart at low order so the kink is not smeared.
                 accumulate_stats();
-                // IDA may stop an ulp short of a corner: one within rounding of it is passed.
-                while (next_break < breakpoints_.size() &&
-                       breakpoints_[next_break] <= reached + corner_tolerance(tran_.tstop))
-                    ++next_break;
+                next_break = next_corner_after(breakpoints_, next_break, reached, tran_.tstop);
                 // The restart takes the sources' slopes from after the corner:
                 // at the corner itself rounding can put a waveform in the piece
                 // before it (PULSE's TD + TR, tested as t - TD < TR), and a

@@ -371,9 +371,7 @@ public:
             if (corner && next_row_ < grid_.size()) {
                 // A source corner: restart at low order from a consistent state, the kink not smeared.
                 accumulate_stats();
-                while (next_break < breakpoints_.size() &&
-                       breakpoints_[next_break] <= reached + corner_tolerance(tran_.tstop))
-                    ++next_break;
+                next_break = next_corner_after(breakpoints_, next_break, reached, tran_.tstop);
                 check(IDAReInit(mem, reached, y_.get(), yp_.get()), "IDAReInit");
                 if (quadratures_ > 0) {
                     double tq = 0.0;
@@ -409,8 +407,7 @@ private:
         ++stats_events_;
         // An event on a source corner (a B source's kink where a PULSE
         // ends) is that corner's restart too.
-        while (next_break < breakpoints_.size() && breakpoints_[next_break] <= t + corner_tolerance(tran_.tstop))
-            ++next_break;
+        next_break = next_corner_after(breakpoints_, next_break, t, tran_.tstop);
         if (quadratures_ > 0) {
             double tq = 0.0;
             check(IDAGetQuad(ida_.get(), &tq, q_.get()), "IDAGetQuad");

@@ -50,6 +50,14 @@ inline double right_of_corner(double corner, double following) {
 // differ by rounding).
 inline double corner_tolerance(double tstop) { return 1e-12 * std::abs(tstop); }
 
+// The first breakpoint from `next` on that lies beyond t: IDA may stop an
+// ulp short of a corner, and one within rounding of t is passed with it.
+inline std::size_t next_corner_after(const std::vector<double>& breakpoints, std::size_t next, double t,
+                                     double tstop) {
+    while (next < breakpoints.size() && breakpoints[next] <= t + corner_tolerance(tstop)) ++next;
+    return next;
+}
+
 // The most steps a healthy run may take: .options maxsteps where given,
 // else a budget that grows with the run (output rows, source corners and
 // the cycles of the fastest periodic source), so that only a run that is

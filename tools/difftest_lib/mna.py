@@ -106,6 +106,13 @@ def singular(c: Circuit) -> bool:
     return _singular(A)
 
 
+def _unpack(x: np.ndarray, nodes: list[str], branches: list[str]):
+    """A solution vector as (node voltages, branch currents by lower-case name)."""
+    v = {n: float(x[i]) for i, n in enumerate(nodes)}
+    i = {name.lower(): float(x[len(nodes) + k]) for k, name in enumerate(branches)}
+    return v, i
+
+
 def dc_op(c: Circuit):
     """(node voltages, branch currents) at t = 0 with capacitors open and
     inductors shorted, or None if the DC system is singular."""
@@ -115,10 +122,7 @@ def dc_op(c: Circuit):
         return None
     if _singular(A):
         return None
-    x = np.linalg.solve(A, rhs)
-    v = {n: float(x[i]) for i, n in enumerate(nodes)}
-    i = {name.lower(): float(x[len(nodes) + k]) for k, name in enumerate(branches)}
-    return v, i
+    return _unpack(np.linalg.solve(A, rhs), nodes, branches)
 
 
 def held_op(c: Circuit):
@@ -142,10 +146,7 @@ def held_op(c: Circuit):
         r[n0 + k] = c.node_ics[n]
     if _singular(B):
         return None
-    x = np.linalg.solve(B, r)
-    v = {n: float(x[i]) for i, n in enumerate(nodes)}
-    i = {name.lower(): float(x[len(nodes) + k]) for k, name in enumerate(branches)}
-    return v, i
+    return _unpack(np.linalg.solve(B, r), nodes, branches)
 
 
 def _norton_held(c: Circuit, g: float):
@@ -155,9 +156,7 @@ def _norton_held(c: Circuit, g: float):
         if n in ni:
             A[ni[n], ni[n]] += g
             rhs[ni[n]] += g * v
-    x = np.linalg.solve(A, rhs)
-    return {n: float(x[i]) for i, n in enumerate(nodes)}, \
-        {name.lower(): float(x[len(nodes) + k]) for k, name in enumerate(branches)}
+    return _unpack(np.linalg.solve(A, rhs), nodes, branches)
 
 
 def hold_dependent(c: Circuit) -> str:
