@@ -24,6 +24,7 @@
 #include "gravelsim/analysis/stop_request.hpp"
 #include "gravelsim/mna/nonlinear_dae.hpp"
 #include "gravelsim/sundials/handles.hpp"
+#include "gravelsim/sundials/serial_kernels.hpp"
 #include "newton_operating_point.hpp"
 #include "transient_runs.hpp"
 #include "transient_support.hpp"
@@ -303,6 +304,13 @@ public:
         std::fill(yp_.data().begin(), yp_.data().end(), 0.0);
         std::copy(dae_.differential().begin(), dae_.differential().end(), id_.data().begin());
 
+        // IDA clones its work vectors from y and y': they carry the max norm.
+        // An RMS norm over thousands of unknowns lets the few that move most
+        // (a wave front in a chain) take sqrt(n / moving) times their own
+        // tolerance per step: the 1000-mass cubic chain's front arrived
+        // 8.6e-3 of its peak off, 4.8e-4 with the max norm (tools/bench).
+        sundials::use_max_error_norm(y_.get());
+        sundials::use_max_error_norm(yp_.get());
         void* mem = ida_.get();
         check(IDASetErrHandlerFn(mem, error_handler, &state_), "IDASetErrHandlerFn");
         check(IDAInit(mem, residual_callback, 0.0, y_.get(), yp_.get()), "IDAInit");
@@ -393,7 +401,7 @@ public:
         }
         accumulate_stats();
         if (stats_events_ > 0)
-            stats_.notes.push_back(fmt::format("{} switching event{} located and restarted at", stats_events_,
+            stats_.notes.push_back(fmt::format("{} switching event{} located, the integrator restarted at each", stats_events_,
                                                stats_events_ == 1 ? "" : "s"));
         return stats_;
     }

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <numbers>
 #include <utility>
 
@@ -53,6 +54,7 @@ private:
     bool emit_ternary(const Node& node);
     bool emit_call(const Node& node);
     bool emit_children(const Node& node);
+    bool emit_pwl(const Node& node);
     bool malformed(const Node& node, std::string_view what);
 
     void push(Code code, double value = 0, std::size_t index = 0) { ops_.push_back(Op{code, value, index}); }
@@ -97,8 +99,8 @@ void Compiler::fold_from(std::size_t start) {
     for (std::size_t i = start; i + 1 < ops_.size(); ++i) {
         if (ops_[i].code != Code::constant) return;
     }
-    std::array<double, 4> stack{};
     std::span<const Op> tail(ops_.data() + start, ops_.size() - start);
+    std::vector<double> stack(std::max<std::size_t>(detail::required_stack(tail), 1));
     double value = detail::execute(tail, {}, stack.data());
     ops_.resize(start);
     push(Code::constant, value);
@@ -186,6 +188,7 @@ bool Compiler::emit_call(const Node& node) {
         push(Code::probe, 0, *slot);
         return true;
     }
+    if (iequals(node.text, "pwl")) return emit_pwl(node);
     auto id = detail::find_builtin(node.text);
     if (!id) {
         std::vector<std::string> names = builtin_function_names();
@@ -215,6 +218,48 @@ bool Compiler::emit_call(const Node& node) {
 }
 
 }  // namespace
+
+// pwl(x, x1, y1, x2, y2, ...): the points must be constants (parameters
+// allowed), as ngspice asks, with strictly increasing abscissae.
+bool Compiler::emit_pwl(const Node& node) {
+    const std::size_t arguments = node.children.size();
+    if (arguments < 5 || arguments % 2 == 0) {
+        diags_.error(name_loc(node), fmt::format("function 'pwl' takes x and at least two (x, y) points, got {} "
+                                                 "argument{}{}",
+                                                 arguments, arguments == 1 ? "" : "s",
+                                                 arguments >= 5 ? " (an x without its y)" : ""));
+        emit_children(node);
+        return false;
+    }
+    const std::size_t start = ops_.size();
+    if (!node.children[0] || !emit(*node.children[0])) return false;
+    const std::size_t points = (arguments - 1) / 2;
+    for (std::size_t k = 0; k < 2 * points; ++k) {
+        const Node* written = node.children[1 + k].get();
+        if (written == nullptr) return malformed(node, "operand of");
+        const std::size_t before = ops_.size();
+        if (!emit(*written)) return false;
+        // A constant argument folds to one constant op.
+        if (ops_.size() != before + 1 || ops_.back().code != Code::constant) {
+            diags_.error(written->loc, fmt::format("pwl: {} {} must be a constant (numbers and parameters)",
+                                                   k % 2 == 0 ? "abscissa" : "value", k / 2 + 1));
+            return false;
+        }
+        const double value = ops_.back().value;
+        if (!std::isfinite(value)) {
+            diags_.error(written->loc, "pwl: the point is not a finite number");
+            return false;
+        }
+        if (k % 2 == 0 && k > 0 && !(value > ops_[ops_.size() - 3].value)) {
+            diags_.error(written->loc, fmt::format("pwl: abscissae must increase: x{} = {:g} after x{} = {:g}",
+                                                   k / 2 + 1, value, k / 2, ops_[ops_.size() - 3].value));
+            return false;
+        }
+    }
+    push(Code::pwl, 0, points);
+    fold_from(start);
+    return true;
+}
 
 std::optional<Program> compile(const Node& root, Binder& binder, Diagnostics& diags) {
     Compiler compiler(binder, diags);

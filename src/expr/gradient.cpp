@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "builtins.hpp"
+#include "interpreter.hpp"
 #include "gravelsim/expr/expr.hpp"
 
 namespace gravelsim::expr {
@@ -68,6 +69,14 @@ double run(std::span<const Program::Op> ops, std::span<const double> probes, Sta
                 const double fx = f.unary(x);
                 const double slope = f.unary_slope(x, fx);
                 s.value[top - 1] = fx;
+                combine(s.g(top - 1), slope, s.g(top - 1), 0.0, n);
+                break;
+            }
+            case Code::pwl: {
+                // The points are constants: only x carries a gradient.
+                top -= 2 * op.index;
+                double slope = 0.0;
+                s.value[top - 1] = detail::piecewise_linear(s.value[top - 1], s.value + top, op.index, &slope);
                 combine(s.g(top - 1), slope, s.g(top - 1), 0.0, n);
                 break;
             }

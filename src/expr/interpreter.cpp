@@ -50,6 +50,18 @@ double execute(std::span<const Program::Op> ops, std::span<const double> probe_v
                 stack[top - 1] = f.unary(stack[top - 1]);
                 break;
             }
+            case Code::pwl: {
+                top -= 2 * op.index;
+                const double x = stack[top - 1];
+                const double* points = stack + top;
+                if (switching != nullptr) {
+                    // The interior abscissae are its corners; the end segments run on straight.
+                    for (std::size_t k = 1; k + 1 < op.index; ++k)
+                        *switching++ = switching_value(x - points[2 * k], std::fabs(x) + std::fabs(points[2 * k]));
+                }
+                stack[top - 1] = piecewise_linear(x, points, op.index);
+                break;
+            }
             case Code::select:
                 // Pushed in order c, a, b.
                 top -= 2;
@@ -105,6 +117,21 @@ double execute(std::span<const Program::Op> ops, std::span<const double> probe_v
     return top == 1 ? stack[0] : kNaN;
 }
 
+double piecewise_linear(double x, const double* points, std::size_t count, double* slope) {
+    if (std::isnan(x) || count < 2) {
+        if (slope != nullptr) *slope = kNaN;
+        return kNaN;
+    }
+    // The segment [k, k + 1] holding x; the first and last carry on outside.
+    std::size_t k = 0;
+    while (k + 2 < count && x >= points[2 * (k + 1)]) ++k;
+    const double x0 = points[2 * k], y0 = points[2 * k + 1];
+    const double x1 = points[2 * k + 2], y1 = points[2 * k + 3];
+    const double s = (y1 - y0) / (x1 - x0);
+    if (slope != nullptr) *slope = s;
+    return y0 + s * (x - x0);
+}
+
 std::size_t switching_count(std::span<const Program::Op> ops) {
     using Code = Program::Op::Code;
     const auto table = builtins();
@@ -115,6 +142,7 @@ std::size_t switching_count(std::span<const Program::Op> ops) {
             case Code::not_: case Code::select: ++count; break;
             case Code::and_: case Code::or_: count += 2; break;
             case Code::call1: case Code::call2: count += table[op.index].switching_count; break;
+            case Code::pwl: count += op.index > 2 ? op.index - 2 : 0; break;
             default: break;
         }
     }
@@ -133,6 +161,7 @@ std::size_t required_stack(std::span<const Program::Op> ops) {
             case Code::not_:
             case Code::call1: break;
             case Code::select: depth -= 2; break;
+            case Code::pwl: depth -= 2 * op.index; break;
             default: --depth; break;
         }
         if (depth > deepest) deepest = depth;

@@ -17,6 +17,11 @@ namespace gravelsim::expr::detail {
 double execute(std::span<const Program::Op> ops, std::span<const double> probe_values, double* stack,
                double* switching = nullptr);
 
+// pwl(x, points) of ngspice: linear between the (x_k, y_k), straight on
+// with the end segments' slopes outside them; `points` holds x1 y1 x2 y2 ...
+// (count >= 2 pairs, abscissae increasing). `slope` gets d/dx.
+double piecewise_linear(double x, const double* points, std::size_t count, double* slope = nullptr);
+
 // How many switching functions execute writes for `ops`.
 std::size_t switching_count(std::span<const Program::Op> ops);
 

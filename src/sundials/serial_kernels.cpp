@@ -322,6 +322,35 @@ int masked_rms_norm_array(int nvec, N_Vector* x, N_Vector* w, N_Vector id, sunre
     return 0;
 }
 
+// max_j |x_j w_j| over the entries (id > 0 where masked): the error norm
+// of use_max_error_norm.
+double weighted_max(N_Vector x, N_Vector w, const double* id) {
+    const std::size_t n = length(x);
+    const double* xd = data(x);
+    const double* wd = data(w);
+    double largest = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (id != nullptr && !(id[i] > 0.0)) continue;
+        largest = std::max(largest, std::fabs(xd[i] * wd[i]));
+    }
+    return largest;
+}
+
+sunrealtype weighted_max_norm(N_Vector x, N_Vector w) { return weighted_max(x, w, nullptr); }
+sunrealtype masked_max_norm(N_Vector x, N_Vector w, N_Vector id) { return weighted_max(x, w, data(id)); }
+
+int max_norm_array(int nvec, N_Vector* x, N_Vector* w, sunrealtype* norms) {
+    if (nvec < 1) return -1;
+    for (int k = 0; k < nvec; ++k) norms[k] = weighted_max(x[k], w[k], nullptr);
+    return 0;
+}
+
+int masked_max_norm_array(int nvec, N_Vector* x, N_Vector* w, N_Vector id, sunrealtype* norms) {
+    if (nvec < 1) return -1;
+    for (int k = 0; k < nvec; ++k) norms[k] = weighted_max(x[k], w[k], data(id));
+    return 0;
+}
+
 }  // namespace
 
 void install_serial_kernels(N_Vector v) {
@@ -355,6 +384,14 @@ void install_serial_kernels(N_Vector v) {
     ops->nvinvtestlocal = inverse_test;
     ops->nvwsqrsumlocal = weighted_square_sum;
     ops->nvwsqrsummasklocal = masked_square_sum;
+}
+
+void use_max_error_norm(N_Vector v) {
+    N_Vector_Ops ops = v->ops;
+    ops->nvwrmsnorm = weighted_max_norm;
+    ops->nvwrmsnormmask = masked_max_norm;
+    ops->nvwrmsnormvectorarray = max_norm_array;
+    ops->nvwrmsnormmaskvectorarray = masked_max_norm_array;
 }
 
 }  // namespace gravelsim::sundials

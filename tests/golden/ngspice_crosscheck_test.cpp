@@ -123,6 +123,7 @@ INSTANTIATE_TEST_SUITE_P(
                       CrossCheck{"param_expr.cir", "5u 3m 0 50n"},
                       CrossCheck{"b_source_rc.cir", "20u 6m 0 0.2u"},
                       CrossCheck{"b_source_feedback.cir", "10u 5m 0 0.1u"},
+                      CrossCheck{"b_source_pwl.cir", "20u 6m 0 0.1u"},
                       CrossCheck{"eg_value.cir", "10u 3m 0 0.1u"},
                       CrossCheck{"diode_rectifier.cir", "1u 300u 0 10n"},
                       CrossCheck{"diode_clipper.cir", "5u 3m 0 50n"},

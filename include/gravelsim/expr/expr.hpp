@@ -78,11 +78,12 @@ public:
             constant, probe, neg, not_, add, sub, mul, div, pow, lt, le, gt, ge, eq, ne, and_, or_,
             select,  // pops c, a, b (pushed in that order): c ? a : b (both branches evaluated; no side effects exist)
             abs_pow, // |a|^b, ngspice's power in B sources
-            call1, call2
+            call1, call2,
+            pwl      // pops x, x1, y1, ..., xn, yn (index = n): ngspice's pwl(x, x1, y1, ...)
         };
         Code code;
         double value = 0;      // constant
-        std::size_t index = 0; // probe slot, or builtin function id
+        std::size_t index = 0; // probe slot, builtin function id, or pwl's point count
     };
 
 private:

@@ -15,4 +15,10 @@ namespace gravelsim::sundials {
 // Installs the replacements into v's operation table (clones of v copy it).
 void install_serial_kernels(N_Vector v);
 
+// Makes v's (and its clones') "weighted RMS norm" the weighted max norm, so
+// IDA's error and Newton tests ask every unknown to meet its own tolerance
+// instead of the network's average: the nonlinear transient's choice
+// (docs/transient.md, "Error norm").
+void use_max_error_norm(N_Vector v);
+
 }  // namespace gravelsim::sundials
