@@ -328,12 +328,26 @@ double weighted_max(N_Vector x, N_Vector w, const double* id) {
     const std::size_t n = length(x);
     const double* xd = data(x);
     const double* wd = data(w);
-    double largest = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (id != nullptr && !(id[i] > 0.0)) continue;
-        largest = std::max(largest, std::fabs(xd[i] * wd[i]));
+    // Two running maxima and no branch in the unmasked loop, so it
+    // vectorises; std::max drops a NaN, so a sum beside them keeps it (the
+    // RMS norm it replaces is NaN then, and IDA must see that).
+    double m0 = 0.0, m1 = 0.0, total = 0.0;
+    std::size_t i = 0;
+    if (id == nullptr) {
+        for (; i + 2 <= n; i += 2) {
+            const double a = std::fabs(xd[i] * wd[i]), b = std::fabs(xd[i + 1] * wd[i + 1]);
+            m0 = std::max(m0, a);
+            m1 = std::max(m1, b);
+            total += a + b;
+        }
     }
-    return largest;
+    for (; i < n; ++i) {
+        if (id != nullptr && !(id[i] > 0.0)) continue;
+        const double a = std::fabs(xd[i] * wd[i]);
+        m0 = std::max(m0, a);
+        total += a;
+    }
+    return std::isnan(total) ? total : std::max(m0, m1);
 }
 
 sunrealtype weighted_max_norm(N_Vector x, N_Vector w) { return weighted_max(x, w, nullptr); }

@@ -197,5 +197,42 @@ TEST_F(SerialKernels, ClonesCarryTheKernels) {
     EXPECT_NE(clone->ops->nvlinearsum, plain()->ops->nvlinearsum);
 }
 
+// use_max_error_norm: IDA's "WRMS" norm becomes max |x_i w_i| (over id > 0
+// where masked), on the vector and its clones, and a NaN entry stays NaN.
+TEST_F(SerialKernels, MaxErrorNorm_IsTheLargestWeightedEntry) {
+    N_Vector x = ours(), w = ours(), id = ours();
+    fill(x);
+    fill(w, 0.1, 2.0);
+    for (std::size_t i = 0; i < n; ++i) NV_Ith_S(id, i) = i % 3 == 0 ? 0.0 : 1.0;
+    use_max_error_norm(x);
+    double largest = 0.0, masked = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double a = std::fabs(NV_Ith_S(x, i) * NV_Ith_S(w, i));
+        largest = std::max(largest, a);
+        if (i % 3 != 0) masked = std::max(masked, a);
+    }
+    EXPECT_EQ(N_VWrmsNorm(x, w), largest);
+    EXPECT_EQ(N_VWrmsNormMask(x, w, id), masked);
+    N_Vector clone = N_VClone(x);
+    copy(x, clone);
+    EXPECT_EQ(N_VWrmsNorm(clone, w), largest);
+    N_Vector vectors[2] = {x, clone};
+    N_Vector weights[2] = {w, w};
+    double norms[2] = {0, 0};
+    ASSERT_EQ(N_VWrmsNormVectorArray(2, vectors, weights, norms), 0);
+    EXPECT_EQ(norms[0], largest);
+    EXPECT_EQ(norms[1], largest);
+    NV_Ith_S(clone, n - 1) = std::nan("");
+    EXPECT_TRUE(std::isnan(N_VWrmsNorm(clone, w)));
+    NV_Ith_S(clone, n - 1) = 0.0;
+    NV_Ith_S(clone, 4) = std::nan("");  // 4 % 3 != 0: inside the mask
+    EXPECT_TRUE(std::isnan(N_VWrmsNormMask(clone, w, id)));
+    N_VDestroy(clone);
+    // A vector without it keeps the RMS norm.
+    N_Vector rms = ours();
+    copy(x, rms);
+    EXPECT_LT(N_VWrmsNorm(rms, w), largest);
+}
+
 }  // namespace
 }  // namespace gravelsim::sundials
