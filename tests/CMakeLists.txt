@@ -37,3 +37,7 @@ if(difftest_regressions)
   set_tests_properties(DifftestRegressions.EveryMinimisedFailure_AgreesWithTightNgspice PROPERTIES
                        SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
+
+# The network, its elements and the MNA equations never include the analyses,
+# the elaboration or the driver (tools/check_layers names each offending include).
+add_test(NAME Layers.EachLayerIncludesOnlyTheLayersItMayUse COMMAND ${PROJECT_SOURCE_DIR}/tools/check_layers)

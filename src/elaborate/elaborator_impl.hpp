@@ -3,7 +3,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "gravelsim/elaborate/build_context.hpp"
+#include "gravelsim/elements/build_context.hpp"
 #include "gravelsim/elaborate/elaborator.hpp"
 #include "gravelsim/elaborate/param_scope.hpp"
 

@@ -1,5 +1,5 @@
 #include "../elements/builders.hpp"
-#include "gravelsim/elaborate/build_context.hpp"
+#include "gravelsim/elements/build_context.hpp"
 #include "gravelsim/util/suggest.hpp"
 
 namespace gravelsim {

@@ -2,7 +2,7 @@
 // Builders of every element kind; the registration list (element_registry.cpp) names them.
 #include <memory>
 
-#include "gravelsim/elaborate/build_context.hpp"
+#include "gravelsim/elements/build_context.hpp"
 #include "source_spec.hpp"
 
 namespace gravelsim::elements {

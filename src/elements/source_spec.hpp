@@ -3,7 +3,7 @@
 #include <optional>
 
 #include "gravelsim/circuit/waveform.hpp"
-#include "gravelsim/elaborate/build_context.hpp"
+#include "gravelsim/elements/build_context.hpp"
 
 namespace gravelsim::elements {
 

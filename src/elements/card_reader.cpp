@@ -1,6 +1,6 @@
 #include <fmt/format.h>
 
-#include "gravelsim/elaborate/build_context.hpp"
+#include "gravelsim/elements/build_context.hpp"
 #include "gravelsim/util/suggest.hpp"
 
 namespace gravelsim {
