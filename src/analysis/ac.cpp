@@ -62,7 +62,7 @@ void run_ac(const MnaSystem& system, const AcSpec& spec, AcSink& sink) {
     const auto& c = equations.c_values();
     Eigen::SparseLU<Eigen::SparseMatrix<Complex>, Eigen::COLAMDOrdering<int>> lu;
     std::vector<Complex> b(static_cast<std::size_t>(n));
-    std::vector<Element::ComplexEntry> extra;
+    std::vector<FrequencyTerms::Entry> extra;
     bool analysed = false;
     for (double f : ac_frequencies(spec, system.circuit().analysis.options.reltol)) {
         const double omega = 2.0 * std::numbers::pi * f;
@@ -78,8 +78,10 @@ void run_ac(const MnaSystem& system, const AcSpec& spec, AcSink& sink) {
         extra.clear();
         std::fill(b.begin(), b.end(), Complex{});
         for (const auto& e : system.circuit().elements()) {
-            e->stamp_ac_extra(omega, extra);
-            e->add_ac_sources(omega, b);
+            if (const FrequencyTerms* terms = e->frequency_terms()) {
+                terms->ac_entries(omega, extra);
+                terms->add_ac_sources(omega, b);
+            }
         }
         for (const auto& x : extra) triplets.emplace_back(x.row, x.col, x.value);
         Eigen::SparseMatrix<Complex> a(n, n);

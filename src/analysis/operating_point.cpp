@@ -132,9 +132,11 @@ OperatingPointSolve solve_with_holds(const MnaSystem& system, const std::vector<
             if (g[slot] != 0.0) triplets.emplace_back(rows[slot], j, g[slot]);
         }
     }
-    Stamper dc_extra;
-    for (const auto& e : system.circuit().elements()) e->stamp_dc_extra(dc_extra);
-    for (const auto& entry : dc_extra.g_entries()) triplets.emplace_back(entry.row, entry.col, entry.value);
+    // A delay line at rest: u(t - tau) = u(t), its frequency terms at omega = 0.
+    std::vector<FrequencyTerms::Entry> at_rest;
+    for (const auto& e : system.circuit().elements())
+        if (const FrequencyTerms* terms = e->frequency_terms()) terms->ac_entries(0.0, at_rest);
+    for (const auto& entry : at_rest) triplets.emplace_back(entry.row, entry.col, entry.value.real());
     for (Eigen::Index k = 0; k < m; ++k) {
         Unknown node = held[static_cast<std::size_t>(k)].node;
         triplets.emplace_back(node, n + k, 1.0);

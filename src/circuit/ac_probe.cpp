@@ -43,7 +43,10 @@ public:
     double value(double omega, std::span<const Complex> x) const override {
         Complex i{};
         for (const auto& [u, c] : signal_.terms) i += c * at(x, u);
-        if (signal_.source != nullptr) i += signal_.source_gain * signal_.source->ac_current_phasor(omega);
+        if (signal_.source != nullptr) {
+            if (const FrequencyTerms* terms = signal_.source->frequency_terms())
+                i += signal_.source_gain * terms->ac_source_current(omega);
+        }
         return part_of(i, part_);
     }
 
@@ -58,7 +61,7 @@ class ElementAcProbe final : public AcProbe {
 public:
     ElementAcProbe(const Element& e, AcPart p) : element_(e), part_(p) {}
     double value(double omega, std::span<const Complex> x) const override {
-        return part_of(element_.ac_current(omega, x), part_);
+        return part_of(element_.frequency_terms()->ac_current(omega, x), part_);
     }
 
 private:
@@ -76,7 +79,7 @@ AcProbePtr make_current_ac_probe(const Element& element, AcPart part) {
     auto signal = element.linear_current();
     if (signal) return std::make_unique<CurrentAcProbe>(element, std::move(*signal), part);
     // Not a function of the present state, but known in AC (a delayed actuator).
-    if (element.has_ac_current()) return std::make_unique<ElementAcProbe>(element, part);
+    if (const FrequencyTerms* terms = element.frequency_terms(); terms != nullptr && terms->has_ac_current()) return std::make_unique<ElementAcProbe>(element, part);
     return nullptr;
 }
 

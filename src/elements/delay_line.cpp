@@ -107,7 +107,7 @@ private:
     CardReader& reader_;
 };
 
-class DelayedSource final : public Element {
+class DelayedSource final : public Element, private FrequencyTerms {
 public:
     enum class Output { current, voltage };
 
@@ -156,11 +156,11 @@ public:
         if (delay_ == 0) stamp_control(s);
     }
 
-    void stamp_dc_extra(Stamper& s) const override {
-        if (delay_ > 0) stamp_control(s);
-    }
+    const FrequencyTerms* frequency_terms() const override { return this; }
 
-    void stamp_ac_extra(double omega, std::vector<ComplexEntry>& out) const override {
+    // With a delay the control is not in G: e^{-j omega tau} here, and 1 at
+    // the DC operating point (omega = 0).
+    void ac_entries(double omega, std::vector<Entry>& out) const override {
         if (delay_ <= 0) return;
         const Complex lag = std::polar(1.0, -omega * delay_);
         for (const auto& [u, c] : sense_.terms) {
@@ -177,7 +177,7 @@ public:
     void add_ac_sources(double omega, std::span<Complex> b) const override {
         if (sense_.source == nullptr) return;
         const Complex lag = delay_ > 0 ? std::polar(1.0, -omega * delay_) : Complex(1.0);
-        const Complex value = gain_ * sense_.source_gain * sense_.source->ac_current_phasor(omega) * lag;
+        const Complex value = gain_ * sense_.source_gain * source_phasor(omega) * lag;
         if (output_ == Output::current) {
             if (b_ != ground) b[static_cast<std::size_t>(b_)] -= value;
             if (a_ != ground) b[static_cast<std::size_t>(a_)] += value;
@@ -192,9 +192,15 @@ public:
         if (output_ == Output::voltage) return at(k_);
         Complex sensed{};
         for (const auto& [u, c] : sense_.terms) sensed += c * at(u);
-        if (sense_.source != nullptr) sensed += sense_.source_gain * sense_.source->ac_current_phasor(omega);
+        if (sense_.source != nullptr) sensed += sense_.source_gain * source_phasor(omega);
         const Complex lag = delay_ > 0 ? std::polar(1.0, -omega * delay_) : Complex(1.0);
         return gain_ * sensed * lag;
+    }
+
+    // The AC phasor of the one source whose force is sensed, if any.
+    Complex source_phasor(double omega) const {
+        const FrequencyTerms* terms = sense_.source->frequency_terms();
+        return terms != nullptr ? terms->ac_source_current(omega) : Complex{};
     }
 
     void stamp_control(Stamper& s) const {
@@ -226,7 +232,7 @@ public:
                 value += ctx.history->rate(*this, past) + source_part(past, 1);
             }
         } else {
-            // No history: the DC operating point, whose state part is in stamp_dc_extra().
+            // No history: the DC operating point, whose state part is in ac_entries(0).
             value += source_part(ctx.t, ctx.derivative);
         }
         value *= gain_;

@@ -7,7 +7,7 @@ namespace {
 
 // Branch row v(a) - v(b) = V(t); the branch current flows from a through the
 // source to b, which is what ngspice reports as i(V).
-class VoltageSource final : public Element {
+class VoltageSource final : public Element, private FrequencyTerms {
 public:
     VoltageSource(std::string name, SourceLoc loc, Unknown a, Unknown b, Unknown k, SourceSpec spec, const char* kind)
         : Element(std::move(name), loc), a_(a), b_(b), k_(k), spec_(std::move(spec)), kind_(kind) {}
@@ -23,6 +23,7 @@ public:
         out.insert(out.end(), bp.begin(), bp.end());
     }
     double highest_frequency() const override { return spec_.transient->highest_frequency(); }
+    const FrequencyTerms* frequency_terms() const override { return this; }
     void add_ac_sources(double omega, std::span<Complex> b) const override {
         b[static_cast<std::size_t>(k_)] += spec_.ac_phasor(omega);
     }
@@ -41,7 +42,7 @@ private:
     const char* kind_;
 };
 
-class CurrentSource final : public Element {
+class CurrentSource final : public Element, private FrequencyTerms {
 public:
     CurrentSource(std::string name, SourceLoc loc, Unknown a, Unknown b, SourceSpec spec, const char* kind)
         : Element(std::move(name), loc), a_(a), b_(b), spec_(std::move(spec)), kind_(kind) {}
@@ -56,12 +57,13 @@ public:
         out.insert(out.end(), bp.begin(), bp.end());
     }
     double highest_frequency() const override { return spec_.transient->highest_frequency(); }
+    const FrequencyTerms* frequency_terms() const override { return this; }
     void add_ac_sources(double omega, std::span<Complex> b) const override {
         const Complex p = spec_.ac_phasor(omega);
         if (a_ != ground) b[static_cast<std::size_t>(a_)] -= p;
         if (b_ != ground) b[static_cast<std::size_t>(b_)] += p;
     }
-    Complex ac_current_phasor(double omega) const override { return spec_.ac_phasor(omega); }
+    Complex ac_source_current(double omega) const override { return spec_.ac_phasor(omega); }
     void describe_topology(TopologyGraph& g) const override {
         g.touches(a_, *this);
         g.touches(b_, *this);

@@ -47,7 +47,7 @@ LinearDae with_nonlinear_pattern(const MnaSystem& system) {
 
 NonlinearDae::NonlinearDae(const MnaSystem& system) : system_(system), pattern_(with_nonlinear_pattern(system)) {
     for (const auto& e : system.circuit().elements()) {
-        // A delay line's DC and AC stamps live outside G and C (stamp_dc_extra, stamp_ac_extra).
+        // A delay line's DC and AC entries live outside G and C (its frequency terms).
         if (e->delay_spec()) {
             throw NonlinearNetworkError(fmt::format(
                 "{} '{}': delay lines in a network with nonlinear elements are not supported yet", e->kind(),

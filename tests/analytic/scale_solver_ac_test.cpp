@@ -70,11 +70,13 @@ Eigen::VectorXcd dense_ac_solve(const MnaSystem& system, double omega) {
     const Eigen::MatrixXd g(system.g_matrix());
     const Eigen::MatrixXd c(system.c_matrix());
     Eigen::MatrixXcd a = g.cast<Complex>() + Complex(0, omega) * c.cast<Complex>();
-    std::vector<Element::ComplexEntry> extra;
+    std::vector<FrequencyTerms::Entry> extra;
     std::vector<Complex> b(static_cast<std::size_t>(n));
     for (const auto& e : system.circuit().elements()) {
-        e->stamp_ac_extra(omega, extra);
-        e->add_ac_sources(omega, b);
+        if (const FrequencyTerms* terms = e->frequency_terms()) {
+            terms->ac_entries(omega, extra);
+            terms->add_ac_sources(omega, b);
+        }
     }
     for (const auto& x : extra) a(x.row, x.col) += x.value;
     return a.fullPivLu().solve(Eigen::Map<const Eigen::VectorXcd>(b.data(), n));
@@ -145,10 +147,11 @@ TEST(ScaleSolversAc, DelayedQuarterCars_OperatingPointEqualsDenseSolve) {
     MnaSystem system(*e->circuit);
     const std::vector<double> sparse = solve_operating_point(system, {}, 0.0);
     Eigen::MatrixXd a(system.g_matrix());
-    Stamper dc_extra;
-    for (const auto& element : system.circuit().elements()) element->stamp_dc_extra(dc_extra);
-    ASSERT_FALSE(dc_extra.g_entries().empty()) << "the delay line should add DC entries";
-    for (const auto& m : dc_extra.g_entries()) a(m.row, m.col) += m.value;
+    std::vector<FrequencyTerms::Entry> at_rest;
+    for (const auto& element : system.circuit().elements())
+        if (const FrequencyTerms* terms = element->frequency_terms()) terms->ac_entries(0.0, at_rest);
+    ASSERT_FALSE(at_rest.empty()) << "the delay line should add DC entries";
+    for (const auto& m : at_rest) a(m.row, m.col) += m.value.real();
     std::vector<double> b(system.size());
     system.sources(SourceContext{0.0, nullptr, true}, b);
     const Eigen::VectorXd dense = a.fullPivLu().solve(Eigen::Map<const Eigen::VectorXd>(b.data(), a.rows()));

@@ -1,10 +1,10 @@
 #pragma once
-#include <complex>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "gravelsim/circuit/frequency_terms.hpp"
 #include "gravelsim/circuit/nonlinear_load.hpp"
 #include "gravelsim/circuit/stamp.hpp"
 #include "gravelsim/diag/source_loc.hpp"
@@ -77,27 +77,10 @@ public:
     // The nonlinear part of the element (nullptr for a linear element, whose
     // stamp() says everything): evaluated at every Newton iteration.
     [[nodiscard]] virtual const NonlinearLoad* nonlinear() const { return nullptr; }
-    // Extra G entries at a DC operating point, where u(t - delay) = u(t):
-    // a delay line is then an ordinary controlled source.
-    virtual void stamp_dc_extra(Stamper& /*stamper*/) const {}
-
-    // Small-signal (AC) analysis at angular frequency omega: the complex
-    // entries beyond G + j omega C (a delay line's e^{-j omega tau}), and the
-    // source phasors (AC mag [phase]) added into b.
-    using Complex = std::complex<double>;
-    struct ComplexEntry {
-        Unknown row, col;
-        Complex value;
-    };
-    virtual void stamp_ac_extra(double /*omega*/, std::vector<ComplexEntry>& /*out*/) const {}
-    virtual void add_ac_sources(double /*omega*/, std::span<Complex> /*b*/) const {}
-    // The phasor of a source's own current (what a sensor on it reads in AC).
-    [[nodiscard]] virtual Complex ac_current_phasor(double /*omega*/) const { return {}; }
-    // The AC phasor of current() from the solution phasors x, for an element
-    // whose current is known in AC although it is no LinearSignal (a delayed
-    // actuator: gain * sense * e^{-j omega delay}), where has_ac_current().
-    [[nodiscard]] virtual bool has_ac_current() const { return false; }
-    [[nodiscard]] virtual Complex ac_current(double /*omega*/, std::span<const Complex> /*x*/) const { return {}; }
+    // The terms beyond the loads' linearisation that small-signal (AC)
+    // analysis needs, and the DC operating point of a delay line
+    // (frequency_terms.hpp); nullptr for most elements.
+    [[nodiscard]] virtual const FrequencyTerms* frequency_terms() const { return nullptr; }
     [[nodiscard]] virtual bool has_sources() const { return false; }
     virtual void add_sources(const SourceContext& /*ctx*/, SourceVector& /*b*/) const {}
     virtual void add_breakpoints(double /*tstart*/, double /*tstop*/, std::vector<double>& /*out*/) const {}
