@@ -273,6 +273,51 @@ private:
             out.set_jacobian(k, entries_[k].factor * gradient[entries_[k].slot]);
     }
 
+    // One law on other unknowns: the same program, the same kinds of probe
+    // in the same slots, the same output form.
+    std::string batch_signature() const override {
+        std::string signature = output_ == Output::voltage ? "bv" : "bi";
+        for (const Slot& s : slots_) signature.push_back(static_cast<char>('0' + static_cast<int>(s.kind)));
+        signature.push_back(':');
+        return signature + program_.signature();
+    }
+
+    void add_f_batch(std::span<const NonlinearLoad* const> members, double t, std::span<const double> x,
+                     std::span<double> f, std::vector<double>& scratch) const override {
+        const std::size_t count = members.size();
+        const std::size_t slots = slots_.size();
+        const std::size_t stack = program_.stack_size();
+        scratch.resize((slots + stack + 1) * count);
+        double* values = scratch.data();
+        double* stack_columns = values + slots * count;
+        double* results = stack_columns + stack * count;
+        auto at = [&](Unknown u) { return u == ground ? 0.0 : x[static_cast<std::size_t>(u)]; };
+        // Same signature: every member is a BehaviouralSource with these slot kinds.
+        for (std::size_t m = 0; m < count; ++m) {
+            const auto& member = static_cast<const BehaviouralSource&>(*members[m]);
+            for (std::size_t k = 0; k < slots; ++k) {
+                const Slot& s = member.slots_[k];
+                double v = t;
+                if (s.kind == Slot::Kind::voltage) v = at(s.a) - at(s.b);
+                else if (s.kind == Slot::Kind::branch_current) v = at(s.a);
+                values[k * count + m] = v;
+            }
+        }
+        program_.evaluate_batch({values, slots * count}, count, {stack_columns, stack * count}, {results, count});
+        auto add = [&](Unknown row, double value) {
+            if (row != ground) f[static_cast<std::size_t>(row)] += value;
+        };
+        for (std::size_t m = 0; m < count; ++m) {
+            const auto& member = static_cast<const BehaviouralSource&>(*members[m]);
+            if (output_ == Output::voltage) {
+                add(member.k_, -results[m]);
+            } else {
+                add(member.a_, results[m]);
+                add(member.b_, -results[m]);
+            }
+        }
+    }
+
     Output output_;
     Unknown a_, b_, k_;
     expr::Program program_;

@@ -1,3 +1,4 @@
+#include <stdexcept>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -95,6 +96,25 @@ double Program::evaluate(std::span<const double> probe_values) const {
 }
 
 std::size_t Program::switching_count() const { return detail::switching_count(ops_); }
+
+void Program::evaluate_batch(std::span<const double> probe_columns, std::size_t count, std::span<double> stack,
+                             std::span<double> out) const {
+    if (count == 0) return;
+    if (stack.size() < stack_size() * count || out.size() < count)
+        throw std::invalid_argument("Program::evaluate_batch: buffers too small");
+    detail::execute_batch(ops_, probe_columns, count, stack.data(), out.data());
+}
+
+std::string Program::signature() const {
+    std::string bytes;
+    bytes.reserve(ops_.size() * (1 + sizeof(double) + sizeof(std::size_t)));
+    for (const Op& op : ops_) {
+        bytes.push_back(static_cast<char>(op.code));
+        bytes.append(reinterpret_cast<const char*>(&op.value), sizeof op.value);
+        bytes.append(reinterpret_cast<const char*>(&op.index), sizeof op.index);
+    }
+    return bytes;
+}
 
 void Program::switching(std::span<const double> probe_values, std::span<double> out) const {
     if (out.size() < switching_count()) return;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "builtins.hpp"
 
@@ -115,6 +116,104 @@ double execute(std::span<const Program::Op> ops, std::span<const double> probe_v
         }
     }
     return top == 1 ? stack[0] : kNaN;
+}
+
+void execute_batch(std::span<const Program::Op> ops, std::span<const double> probe_columns, std::size_t count,
+                   double* stack, double* out) {
+    using Code = Program::Op::Code;
+    const auto table = builtins();
+    const std::size_t slots = count == 0 ? 0 : probe_columns.size() / count;
+    std::size_t top = 0;  // columns on the stack
+    auto column = [&](std::size_t k) { return stack + k * count; };
+    for (const Program::Op& op : ops) {
+        switch (op.code) {
+            case Code::constant: {
+                double* c = column(top++);
+                for (std::size_t m = 0; m < count; ++m) c[m] = op.value;
+                break;
+            }
+            case Code::probe: {
+                double* c = column(top++);
+                if (op.index < slots) {
+                    const double* p = probe_columns.data() + op.index * count;
+                    for (std::size_t m = 0; m < count; ++m) c[m] = p[m];
+                } else {
+                    for (std::size_t m = 0; m < count; ++m) c[m] = kNaN;
+                }
+                break;
+            }
+            case Code::neg: {
+                double* c = column(top - 1);
+                for (std::size_t m = 0; m < count; ++m) c[m] = -c[m];
+                break;
+            }
+            case Code::not_: {
+                double* c = column(top - 1);
+                for (std::size_t m = 0; m < count; ++m) c[m] = truth(c[m] == 0.0);
+                break;
+            }
+            case Code::call1: {
+                double* c = column(top - 1);
+                const auto f = table[op.index].unary;
+                for (std::size_t m = 0; m < count; ++m) c[m] = f(c[m]);
+                break;
+            }
+            case Code::pwl: {
+                top -= 2 * op.index;
+                double* c = column(top - 1);
+                std::vector<double> points(2 * op.index);
+                for (std::size_t m = 0; m < count; ++m) {
+                    for (std::size_t k = 0; k < points.size(); ++k) points[k] = column(top + k)[m];
+                    c[m] = piecewise_linear(c[m], points.data(), op.index);
+                }
+                break;
+            }
+            case Code::select: {
+                top -= 2;
+                double* c = column(top - 1);
+                const double* a = column(top);
+                const double* b = column(top + 1);
+                for (std::size_t m = 0; m < count; ++m) c[m] = c[m] != 0.0 ? a[m] : b[m];
+                break;
+            }
+            default: {
+                --top;
+                double* a = column(top - 1);
+                const double* b = column(top);
+                switch (op.code) {
+                    case Code::add: for (std::size_t m = 0; m < count; ++m) a[m] = a[m] + b[m]; break;
+                    case Code::sub: for (std::size_t m = 0; m < count; ++m) a[m] = a[m] - b[m]; break;
+                    case Code::mul: for (std::size_t m = 0; m < count; ++m) a[m] = a[m] * b[m]; break;
+                    case Code::div: for (std::size_t m = 0; m < count; ++m) a[m] = a[m] / b[m]; break;
+                    case Code::pow: for (std::size_t m = 0; m < count; ++m) a[m] = std::pow(a[m], b[m]); break;
+                    case Code::abs_pow:
+                        for (std::size_t m = 0; m < count; ++m) a[m] = magnitude_power(std::fabs(a[m]), b[m]);
+                        break;
+                    case Code::lt: for (std::size_t m = 0; m < count; ++m) a[m] = truth(a[m] < b[m]); break;
+                    case Code::le: for (std::size_t m = 0; m < count; ++m) a[m] = truth(a[m] <= b[m]); break;
+                    case Code::gt: for (std::size_t m = 0; m < count; ++m) a[m] = truth(a[m] > b[m]); break;
+                    case Code::ge: for (std::size_t m = 0; m < count; ++m) a[m] = truth(a[m] >= b[m]); break;
+                    case Code::eq: for (std::size_t m = 0; m < count; ++m) a[m] = truth(a[m] == b[m]); break;
+                    case Code::ne: for (std::size_t m = 0; m < count; ++m) a[m] = truth(a[m] != b[m]); break;
+                    case Code::and_:
+                        for (std::size_t m = 0; m < count; ++m) a[m] = truth(a[m] != 0.0 && b[m] != 0.0);
+                        break;
+                    case Code::or_:
+                        for (std::size_t m = 0; m < count; ++m) a[m] = truth(a[m] != 0.0 || b[m] != 0.0);
+                        break;
+                    case Code::call2: {
+                        const auto f = table[op.index].binary;
+                        for (std::size_t m = 0; m < count; ++m) a[m] = f(a[m], b[m]);
+                        break;
+                    }
+                    default: for (std::size_t m = 0; m < count; ++m) a[m] = kNaN; break;
+                }
+                break;
+            }
+        }
+    }
+    const double* result = column(0);
+    for (std::size_t m = 0; m < count; ++m) out[m] = top == 1 ? result[m] : kNaN;
 }
 
 double piecewise_linear(double x, const double* points, std::size_t count, double* slope) {

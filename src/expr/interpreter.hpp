@@ -22,6 +22,10 @@ double execute(std::span<const Program::Op> ops, std::span<const double> probe_v
 // (count >= 2 pairs, abscissae increasing). `slope` gets d/dx.
 double piecewise_linear(double x, const double* points, std::size_t count, double* slope = nullptr);
 
+// execute() for `count` instances at once, column-wise (Program::evaluate_batch).
+void execute_batch(std::span<const Program::Op> ops, std::span<const double> probe_columns, std::size_t count,
+                   double* stack, double* out);
+
 // How many switching functions execute writes for `ops`.
 std::size_t switching_count(std::span<const Program::Op> ops);
 

@@ -1,6 +1,7 @@
 #include "gravelsim/mna/nonlinear_dae.hpp"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -94,14 +95,57 @@ NonlinearDae::NonlinearDae(const MnaSystem& system) : system_(system), pattern_(
     modes_.assign(first_mode_.back(), 0);
     for (std::size_t i = 0; i < loads_.size(); ++i)
         loads_[i]->initial_modes({modes_.data() + first_mode_[i], first_mode_[i + 1] - first_mode_[i]});
+    group_batches();
     f_.assign(size(), 0.0);
     jacobian_.assign(entry_slot_.size(), 0.0);
     charge_jacobian_.assign(charge_slot_.size(), 0.0);
 }
 
+// Below this many members a batch saves nothing over one call each.
+constexpr std::size_t min_batch = 8;
+
+void NonlinearDae::group_batches() {
+    std::map<std::string, std::vector<std::size_t>> by_signature;
+    for (std::size_t i = 0; i < loads_.size(); ++i) {
+        const bool alone = loads_[i]->mode_count() > 0 || first_charge_[i + 1] > first_charge_[i];
+        std::string signature = alone ? std::string{} : loads_[i]->batch_signature();
+        if (signature.empty()) {
+            unbatched_.push_back(i);
+            continue;
+        }
+        by_signature[std::move(signature)].push_back(i);
+    }
+    for (auto& [signature, members] : by_signature) {
+        if (members.size() < min_batch) {
+            unbatched_.insert(unbatched_.end(), members.begin(), members.end());
+            continue;
+        }
+        Batch batch;
+        for (std::size_t i : members) batch.members.push_back(loads_[i]);
+        batches_.push_back(std::move(batch));
+    }
+    std::sort(unbatched_.begin(), unbatched_.end());
+}
+
 void NonlinearDae::load(double t, std::span<const double> x, std::span<const double> xdot, bool operating_point,
                         bool with_jacobian, std::span<double> f_rate) {
     std::fill(f_.begin(), f_.end(), 0.0);
+    if (!with_jacobian && (!has_charges_ || operating_point) && !batches_.empty()) {
+        // F alone: the batches in one pass each, the rest one by one.
+        for (const Batch& batch : batches_)
+            batch.members.front()->add_f_batch(batch.members, t, x, f_, batch_scratch_);
+        LoadPoint at{t, x, operating_point, operating_point ? std::span<const double>{} : xdot};
+        for (std::size_t i : unbatched_) {
+            at.modes = modes_of(i);
+            LoadOutput out(f_);
+            if (has_charges_ && !operating_point)
+                out.ask_charges({charge_jacobian_.data() + first_charge_[i], first_charge_[i + 1] - first_charge_[i]});
+            loads_[i]->load(at, out);
+        }
+        if (std::all_of(f_.begin(), f_.end(), [](double v) { return std::isfinite(v); })) return;
+        // Not finite: the one-by-one loads below name the element.
+        std::fill(f_.begin(), f_.end(), 0.0);
+    }
     LoadPoint at{t, x, operating_point, operating_point ? std::span<const double>{} : xdot};
     // A transient residual needs the charges' slopes (dQ/dt = dQ/dx x'), a DC one does not.
     const bool charges = has_charges_ && !operating_point;

@@ -1,5 +1,6 @@
 #pragma once
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -108,6 +109,18 @@ public:
     virtual void roots(const LoadPoint& /*at*/, std::span<double> /*g*/) const {}
     // Root `root` crossed in `direction` (+1 rising, -1 falling): the new modes.
     virtual void cross_root(std::size_t /*root*/, int /*direction*/, std::span<int> /*modes*/) const {}
+    // Loads that are one computation on different unknowns (a chain's
+    // springs written as one B-source law) may be evaluated together where
+    // only F is asked, as SPICE loads a model's instances in one loop:
+    // batch_signature() names the computation (empty: never batched), and
+    // add_f_batch, called on one member with all of them (this one
+    // included, all of one signature), adds each one's F at (t, x) exactly
+    // as load() would. `scratch` is the caller's, reused between calls.
+    [[nodiscard]] virtual std::string batch_signature() const { return {}; }
+    virtual void add_f_batch(std::span<const NonlinearLoad* const> /*members*/, double /*t*/,
+                             std::span<const double> /*x*/, std::span<double> /*f*/,
+                             std::vector<double>& /*scratch*/) const {}
+
     // The modes the element's law gives at `at` (its hysteresis kept); true if they changed.
     virtual bool settle_modes(const LoadPoint& /*at*/, std::span<int> /*modes*/) const { return false; }
 };

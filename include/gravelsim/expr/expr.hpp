@@ -71,6 +71,18 @@ public:
     [[nodiscard]] std::size_t switching_count() const;
     void switching(std::span<const double> probe_values, std::span<double> out) const;
     [[nodiscard]] bool is_constant() const { return uses_probes_ == false; }
+
+    // Many instances of one program at once (the springs of a chain written
+    // as one B-source law): probe k of instance m is probe_columns[k * count
+    // + m], `stack` holds stack_size() * count values, out[m] gets instance
+    // m's value, bit for bit what evaluate() gives it. One pass over the
+    // instances per operation instead of one dispatch per operation and instance.
+    void evaluate_batch(std::span<const double> probe_columns, std::size_t count, std::span<double> stack,
+                        std::span<double> out) const;
+    [[nodiscard]] std::size_t stack_size() const { return max_stack_ == 0 ? 1 : max_stack_; }
+    // Equal for programs that compute the same function of their probes
+    // (same operations, constants and slots): those may share a batch.
+    [[nodiscard]] std::string signature() const;
     [[nodiscard]] const std::vector<std::size_t>& probe_slots() const { return slots_; }
 
     struct Op {

@@ -74,6 +74,8 @@ private:
     void load(double t, std::span<const double> x, std::span<const double> xdot, bool operating_point,
               bool with_jacobian, std::span<double> f_rate = {});
 
+    void group_batches();
+
     const MnaSystem& system_;
     LinearDae pattern_;
     std::vector<const NonlinearLoad*> loads_;
@@ -91,6 +93,14 @@ private:
     std::vector<bool> differential_rows_;
     std::vector<int> modes_;
     std::vector<std::size_t> first_mode_, first_root_;
+    // Loads evaluated together in F-only residuals (NonlinearLoad::batch_signature),
+    // and the indices of those that are not.
+    struct Batch {
+        std::vector<const NonlinearLoad*> members;
+    };
+    std::vector<Batch> batches_;
+    std::vector<std::size_t> unbatched_;
+    std::vector<double> batch_scratch_;
     [[nodiscard]] std::span<const int> modes_of(std::size_t i) const {
         return {modes_.data() + first_mode_[i], first_mode_[i + 1] - first_mode_[i]};
     }
