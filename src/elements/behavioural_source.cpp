@@ -282,41 +282,7 @@ private:
         return signature + program_.signature();
     }
 
-    void add_f_batch(std::span<const NonlinearLoad* const> members, double t, std::span<const double> x,
-                     std::span<double> f, std::vector<double>& scratch) const override {
-        const std::size_t count = members.size();
-        const std::size_t slots = slots_.size();
-        const std::size_t stack = program_.stack_size();
-        scratch.resize((slots + stack + 1) * count);
-        double* values = scratch.data();
-        double* stack_columns = values + slots * count;
-        double* results = stack_columns + stack * count;
-        auto at = [&](Unknown u) { return u == ground ? 0.0 : x[static_cast<std::size_t>(u)]; };
-        // Same signature: every member is a BehaviouralSource with these slot kinds.
-        for (std::size_t m = 0; m < count; ++m) {
-            const auto& member = static_cast<const BehaviouralSource&>(*members[m]);
-            for (std::size_t k = 0; k < slots; ++k) {
-                const Slot& s = member.slots_[k];
-                double v = t;
-                if (s.kind == Slot::Kind::voltage) v = at(s.a) - at(s.b);
-                else if (s.kind == Slot::Kind::branch_current) v = at(s.a);
-                values[k * count + m] = v;
-            }
-        }
-        program_.evaluate_batch({values, slots * count}, count, {stack_columns, stack * count}, {results, count});
-        auto add = [&](Unknown row, double value) {
-            if (row != ground) f[static_cast<std::size_t>(row)] += value;
-        };
-        for (std::size_t m = 0; m < count; ++m) {
-            const auto& member = static_cast<const BehaviouralSource&>(*members[m]);
-            if (output_ == Output::voltage) {
-                add(member.k_, -results[m]);
-            } else {
-                add(member.a_, results[m]);
-                add(member.b_, -results[m]);
-            }
-        }
-    }
+    std::unique_ptr<LoadBatch> make_batch(std::span<const NonlinearLoad* const> members) const override;
 
     Output output_;
     Unknown a_, b_, k_;
@@ -327,6 +293,80 @@ private:
     std::size_t switching_count_ = 0;
     const char* kind_;
 };
+
+// The F of many B sources of one law (NonlinearLoad::make_batch): the
+// unknowns each probe reads and the rows each result goes to, laid out once,
+// then one pass of the program over all of them.
+class BehaviouralBatch final : public LoadBatch {
+public:
+    BehaviouralBatch(const expr::Program& program, std::size_t slots, std::size_t count)
+        : program_(program), slots_(slots), count_(count), plus_(slots * count), minus_(slots * count),
+          rows_(2 * count), time_(slots, false),
+          scratch_((slots + program.stack_size() + 1) * count) {}
+
+    void add_f(double t, std::span<const double> x, std::span<double> f) override {
+        double* values = scratch_.data();
+        double* stack = values + slots_ * count_;
+        double* results = stack + program_.stack_size() * count_;
+        auto at = [&](Unknown u) { return u == ground ? 0.0 : x[static_cast<std::size_t>(u)]; };
+        for (std::size_t k = 0; k < slots_; ++k) {
+            double* column = values + k * count_;
+            const Unknown* plus = plus_.data() + k * count_;
+            const Unknown* minus = minus_.data() + k * count_;
+            if (time_[k]) {
+                for (std::size_t m = 0; m < count_; ++m) column[m] = t;
+            } else {
+                for (std::size_t m = 0; m < count_; ++m) column[m] = at(plus[m]) - at(minus[m]);
+            }
+        }
+        program_.evaluate_batch({values, slots_ * count_}, count_, {stack, program_.stack_size() * count_},
+                                {results, count_});
+        for (std::size_t m = 0; m < count_; ++m) {
+            const Unknown into = rows_[2 * m], from = rows_[2 * m + 1];
+            if (into != ground) f[static_cast<std::size_t>(into)] += results[m];
+            if (from != ground) f[static_cast<std::size_t>(from)] -= results[m];
+        }
+    }
+
+    // Probe k of member m reads v(plus) - v(minus) (a branch current: plus, minus ground), or the time.
+    void set_probe(std::size_t k, std::size_t m, Unknown plus, Unknown minus, bool time) {
+        plus_[k * count_ + m] = plus;
+        minus_[k * count_ + m] = minus;
+        time_[k] = time;
+    }
+    // Member m's result is added to row `into` and taken from row `from`.
+    void set_rows(std::size_t m, Unknown into, Unknown from) {
+        rows_[2 * m] = into;
+        rows_[2 * m + 1] = from;
+    }
+
+private:
+    const expr::Program& program_;
+    std::size_t slots_, count_;
+    std::vector<Unknown> plus_, minus_, rows_;
+    std::vector<bool> time_;
+    std::vector<double> scratch_;
+};
+
+std::unique_ptr<LoadBatch> BehaviouralSource::make_batch(std::span<const NonlinearLoad* const> members) const {
+    auto batch = std::make_unique<BehaviouralBatch>(program_, slots_.size(), members.size());
+    for (std::size_t m = 0; m < members.size(); ++m) {
+        // One signature: every member is a BehaviouralSource with these slot kinds and this form.
+        const auto& member = static_cast<const BehaviouralSource&>(*members[m]);
+        for (std::size_t k = 0; k < slots_.size(); ++k) {
+            const Slot& s = member.slots_[k];
+            switch (s.kind) {
+                case Slot::Kind::voltage: batch->set_probe(k, m, s.a, s.b, false); break;
+                case Slot::Kind::branch_current: batch->set_probe(k, m, s.a, ground, false); break;
+                case Slot::Kind::time: batch->set_probe(k, m, ground, ground, true); break;
+            }
+        }
+        // The V form's branch row is v(n+) - v(n-) - expr: the result is taken from it.
+        if (output_ == Output::voltage) batch->set_rows(m, ground, member.k_);
+        else batch->set_rows(m, member.a_, member.b_);
+    }
+    return batch;
+}
 
 }  // namespace
 

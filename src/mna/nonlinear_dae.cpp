@@ -120,8 +120,13 @@ void NonlinearDae::group_batches() {
             unbatched_.insert(unbatched_.end(), members.begin(), members.end());
             continue;
         }
-        Batch batch;
-        for (std::size_t i : members) batch.members.push_back(loads_[i]);
+        std::vector<const NonlinearLoad*> same;
+        for (std::size_t i : members) same.push_back(loads_[i]);
+        auto batch = same.front()->make_batch(same);
+        if (batch == nullptr) {
+            unbatched_.insert(unbatched_.end(), members.begin(), members.end());
+            continue;
+        }
         batches_.push_back(std::move(batch));
     }
     std::sort(unbatched_.begin(), unbatched_.end());
@@ -132,8 +137,7 @@ void NonlinearDae::load(double t, std::span<const double> x, std::span<const dou
     std::fill(f_.begin(), f_.end(), 0.0);
     if (!with_jacobian && (!has_charges_ || operating_point) && !batches_.empty()) {
         // F alone: the batches in one pass each, the rest one by one.
-        for (const Batch& batch : batches_)
-            batch.members.front()->add_f_batch(batch.members, t, x, f_, batch_scratch_);
+        for (const auto& batch : batches_) batch->add_f(t, x, f_);
         LoadPoint at{t, x, operating_point, operating_point ? std::span<const double>{} : xdot};
         for (std::size_t i : unbatched_) {
             at.modes = modes_of(i);

@@ -1,4 +1,5 @@
 #pragma once
+#include <memory>
 #include <span>
 #include <string>
 #include <utility>
@@ -66,6 +67,14 @@ private:
     bool wants_charges_ = false;
 };
 
+// Several loads of one computation, evaluated together (NonlinearLoad::make_batch).
+// It keeps only its layout and scratch space, never iteration state.
+class LoadBatch {
+public:
+    virtual ~LoadBatch() = default;
+    virtual void add_f(double t, std::span<const double> x, std::span<double> f) = 0;
+};
+
 // The part of an element that the analyses evaluate at every Newton
 // iteration (DESIGN.md: "only nonlinear ones are evaluated per Newton
 // iteration"). Its constant part, if any, still goes through stamp(); the
@@ -113,13 +122,13 @@ public:
     // springs written as one B-source law) may be evaluated together where
     // only F is asked, as SPICE loads a model's instances in one loop:
     // batch_signature() names the computation (empty: never batched), and
-    // add_f_batch, called on one member with all of them (this one
-    // included, all of one signature), adds each one's F at (t, x) exactly
-    // as load() would. `scratch` is the caller's, reused between calls.
+    // make_batch, called on one member with all of them (this one included,
+    // all of one signature), gives the object that adds each one's F at
+    // (t, x) exactly as load() would.
     [[nodiscard]] virtual std::string batch_signature() const { return {}; }
-    virtual void add_f_batch(std::span<const NonlinearLoad* const> /*members*/, double /*t*/,
-                             std::span<const double> /*x*/, std::span<double> /*f*/,
-                             std::vector<double>& /*scratch*/) const {}
+    [[nodiscard]] virtual std::unique_ptr<LoadBatch> make_batch(std::span<const NonlinearLoad* const> /*members*/) const {
+        return nullptr;
+    }
 
     // The modes the element's law gives at `at` (its hysteresis kept); true if they changed.
     virtual bool settle_modes(const LoadPoint& /*at*/, std::span<int> /*modes*/) const { return false; }

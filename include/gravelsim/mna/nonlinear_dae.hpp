@@ -95,12 +95,8 @@ private:
     std::vector<std::size_t> first_mode_, first_root_;
     // Loads evaluated together in F-only residuals (NonlinearLoad::batch_signature),
     // and the indices of those that are not.
-    struct Batch {
-        std::vector<const NonlinearLoad*> members;
-    };
-    std::vector<Batch> batches_;
+    std::vector<std::unique_ptr<LoadBatch>> batches_;
     std::vector<std::size_t> unbatched_;
-    std::vector<double> batch_scratch_;
     [[nodiscard]] std::span<const int> modes_of(std::size_t i) const {
         return {modes_.data() + first_mode_[i], first_mode_[i + 1] - first_mode_[i]};
     }
