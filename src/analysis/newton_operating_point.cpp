@@ -308,7 +308,9 @@ std::vector<double> solve_once(NewtonSolver& solver, double t, std::vector<doubl
     Outcome last = solver.iterate(t, guess, 0.0, 1.0, solver.options().itl1);
     if (last.converged) return last.x;
     if (auto x = gmin_stepping(solver, t, guess, last)) return *x;
-    if (auto x = source_stepping(solver, t, std::vector<double>(solver.size(), 0.0), last)) return *x;
+    std::vector<double> from_nothing(solver.size(), 0.0);
+    solver.dae().initial_guess(from_nothing);
+    if (auto x = source_stepping(solver, t, std::move(from_nothing), last)) return *x;
     throw SimulationError(failure_message(solver, last));
 }
 
@@ -320,6 +322,10 @@ constexpr int max_mode_passes = 20;
 std::vector<double> solve_newton_operating_point(const MnaSystem& system, double t, std::vector<double> guess,
                                                  NonlinearDae* dae) try {
     NewtonSolver solver(system, dae);
+    if (guess.empty()) {
+        guess.assign(solver.size(), 0.0);
+        solver.dae().initial_guess(guess);
+    }
     std::vector<double> x = solve_once(solver, t, std::move(guess));
     for (int pass = 0; pass < max_mode_passes; ++pass) {
         if (!solver.dae().settle_modes(t, x)) return x;

@@ -19,6 +19,8 @@ std::unique_ptr<Element> build_ccvs(CardReader& reader);
 std::unique_ptr<Element> build_behavioural_source(CardReader& reader);
 std::unique_ptr<Element> build_diode(CardReader& reader);
 std::unique_ptr<Element> build_voltage_switch(CardReader& reader);
+std::unique_ptr<Element> build_tyre(CardReader& reader);
+std::unique_ptr<Element> build_stop(CardReader& reader);
 // E and G with VALUE={expr} (behavioural_source.cpp).
 bool has_value_expression(const CardReader& reader);
 std::unique_ptr<Element> build_value_source(CardReader& reader, bool voltage);

@@ -259,6 +259,10 @@ void NonlinearDae::roots(double t, std::span<const double> x, std::span<double> 
     }
 }
 
+void NonlinearDae::initial_guess(std::span<double> x) const {
+    for (const NonlinearLoad* load : loads_) load->initial_guess(x);
+}
+
 bool NonlinearDae::cross_roots(std::span<const int> found) {
     bool changed = false;
     for (std::size_t i = 0; i < loads_.size(); ++i) {

@@ -105,6 +105,10 @@ public:
     // x_new back where the element's law would overflow or overshoot. The
     // default leaves the update alone.
     virtual void limit_update(std::span<const double> /*x_old*/, std::span<double> /*x_new*/) const {}
+    // Where the DC Newton iteration starts the element's own unknowns, when
+    // it starts from nothing (all zero): a contact's compression in contact,
+    // where its law has a slope.
+    virtual void initial_guess(std::span<double> /*x*/) const {}
 
     // State events (DESIGN.md): an element with a discontinuity keeps
     // discrete modes, which the analysis stores and passes in LoadPoint, and

@@ -29,6 +29,8 @@ class NonlinearDae {
 public:
     explicit NonlinearDae(const MnaSystem& system);
 
+    // Each element's starting values for a DC Newton iteration from nothing (NonlinearLoad::initial_guess).
+    void initial_guess(std::span<double> x) const;
     [[nodiscard]] const MnaSystem& system() const { return system_; }
     [[nodiscard]] std::size_t size() const { return pattern_.size(); }
     [[nodiscard]] const std::vector<int>& column_starts() const { return pattern_.column_starts(); }

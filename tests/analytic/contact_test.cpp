@@ -1,0 +1,159 @@
+// The tyre and stop cards (ElastoGap contacts) against truths: a mass on a
+// soft spring pushed onto a linear stop (closed form, piece by piece: its
+// contact time and rebound velocity follow), a damped progressive stop
+// against an independent fine-step Runge-Kutta integration of the same law,
+// the force never negative, and a tyre's static compression from the weight.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "support/simulate.hpp"
+
+namespace gravelsim {
+namespace {
+
+using test_support::simulate;
+using test_support::Table;
+
+constexpr double pi = std::numbers::pi;
+
+// Mass m on a spring ks to the ground, at rest; a force -f0 from t = 0
+// pushes it down onto a stop of stiffness k after `gap`.
+constexpr double m = 2.0, ks = 100.0, f0 = 40.0, gap = 0.05, k = 8000.0;
+
+std::string drop_netlist(const std::string& stop_options) {
+    return "* mass pushed onto a stop\n"
+           "mass M top m=2\n"
+           "spring K top 0 k=100\n"
+           "force F top 0 PULSE(0 -40 0 1e-9 1e-9 10 20)\n"
+           "stop S top 0 gap=0.05 " + stop_options + "\n"
+           ".tran 1e-3 0.3\n"
+           ".print tran v(top) i(s)\n"
+           ".end\n";
+}
+
+// The undamped linear stop, piece by piece: free on the spring until x = -gap
+// at t1, then on ks + k about a lower equilibrium for tc, then the first
+// piece mirrored (no loss: it leaves at the speed it arrived with).
+struct LinearDrop {
+    double x0 = f0 / ks, w1 = std::sqrt(ks / m);
+    double t1 = std::acos(1.0 - gap / x0) / w1;
+    double v1 = -x0 * w1 * std::sin(w1 * t1);
+    double w2 = std::sqrt((ks + k) / m);
+    double a = -gap + (f0 + k * gap) / (ks + k);  // x(t1) - equilibrium
+    double b = v1 / w2;
+    double tc = (2.0 * pi + 2.0 * std::atan(b / a)) / w2;
+
+    double velocity(double t) const {
+        if (t < t1) return -x0 * w1 * std::sin(w1 * t);
+        if (t < t1 + tc) {
+            const double tau = t - t1;
+            return w2 * (-a * std::sin(w2 * tau) + b * std::cos(w2 * tau));
+        }
+        return x0 * w1 * std::sin(w1 * (t1 - (t - t1 - tc)));
+    }
+};
+
+TEST(Contact, LinearStop_MatchesThePiecewiseClosedForm) {
+    const LinearDrop exact;
+    ASSERT_LT(2 * exact.t1 + exact.tc, 0.3);
+    const Table out = simulate(drop_netlist("k=8000"));
+    const auto time = out.values("time");
+    const auto v = out.values("v(top)");
+    const auto force = out.values("i(s)");
+    double worst = 0.0, peak = 0.0;
+    for (std::size_t r = 0; r < time.size(); ++r) {
+        if (time[r] > 2 * exact.t1 + exact.tc) break;
+        worst = std::max(worst, std::abs(v[r] - exact.velocity(time[r])));
+        peak = std::max(peak, std::abs(exact.velocity(time[r])));
+        // In contact exactly between t1 and t1 + tc, and pushing only.
+        const bool inside = time[r] > exact.t1 + 1e-6 && time[r] < exact.t1 + exact.tc - 1e-6;
+        const bool outside = time[r] < exact.t1 - 1e-6 || time[r] > exact.t1 + exact.tc + 1e-6;
+        if (inside) EXPECT_GT(force[r], 0.0) << "t = " << time[r];
+        if (outside) EXPECT_EQ(force[r], 0.0) << "t = " << time[r];
+    }
+    std::printf("[ contact ] linear stop: %.3g of the peak off the closed form\n", worst / peak);
+    EXPECT_LT(worst, 1e-4 * peak) << "closed form: contact at " << exact.t1 << " s for " << exact.tc << " s";
+}
+
+// The same drop onto a damped progressive stop, integrated independently:
+// classical Runge-Kutta on (x, v) with the ElastoGap law written out again.
+struct DampedDrop {
+    double kc = 2e5, n = 1.5, bc = 40.0;
+    double force(double x, double v) const {
+        const double delta = -gap - x, rate = -v;
+        if (!(delta > 0)) return 0.0;
+        const double fc = kc * std::pow(delta, n);
+        const double fd = std::clamp(bc * rate, -fc, fc);
+        return fc + fd;
+    }
+    double accel(double t, double x, double v) const { return (-(t > 0 ? f0 : 0.0) - ks * x + force(x, v)) / m; }
+    // v(t) on a grid of `dt` up to `tstop`.
+    std::vector<double> velocities(double dt, double tstop) const {
+        constexpr int substeps = 2000;
+        const double h = dt / substeps;
+        double x = 0, v = 0, t = 0;
+        std::vector<double> out{0.0};
+        for (int row = 1; t < tstop - dt / 2; ++row) {
+            for (int s = 0; s < substeps; ++s) {
+                const double k1x = v, k1v = accel(t + h * 1e-9, x, v);
+                const double k2x = v + h / 2 * k1v, k2v = accel(t + h / 2, x + h / 2 * k1x, v + h / 2 * k1v);
+                const double k3x = v + h / 2 * k2v, k3v = accel(t + h / 2, x + h / 2 * k2x, v + h / 2 * k2v);
+                const double k4x = v + h * k3v, k4v = accel(t + h, x + h * k3x, v + h * k3v);
+                x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+                v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+                t += h;
+            }
+            t = row * dt;
+            out.push_back(v);
+        }
+        return out;
+    }
+};
+
+TEST(Contact, DampedProgressiveStop_MatchesAnIndependentIntegration) {
+    const DampedDrop law;
+    const Table out = simulate(drop_netlist("k=2e5 n=1.5 b=40"));
+    const auto v = out.values("v(top)");
+    const auto force = out.values("i(s)");
+    const auto reference = law.velocities(1e-3, 0.3);
+    ASSERT_EQ(v.size(), reference.size());
+    double worst = 0.0, peak = 0.0;
+    for (std::size_t r = 0; r < v.size(); ++r) {
+        worst = std::max(worst, std::abs(v[r] - reference[r]));
+        peak = std::max(peak, std::abs(reference[r]));
+    }
+    std::printf("[ contact ] damped progressive stop: %.3g of the peak off Runge-Kutta\n", worst / peak);
+    EXPECT_LT(worst, 1e-3 * peak) << "peak " << peak;
+    EXPECT_GE(*std::min_element(force.begin(), force.end()), 0.0) << "a contact never pulls";
+    EXPECT_GT(*std::max_element(force.begin(), force.end()), 0.0) << "the stop was never reached";
+    // Damping takes energy: the mass leaves slower than it arrived.
+    const LinearDrop undamped;
+    EXPECT_LT(*std::max_element(v.begin(), v.end()), -undamped.v1);
+}
+
+TEST(Contact, TyreCarriesTheWeightAtItsStaticCompression) {
+    // A 400 kg corner on a 2e5 N/m tyre with n = 1.2: k delta^n = m g.
+    const Table out = simulate(
+        "* quarter car at rest\n"
+        "mass W wheel m=400 g=9.81\n"
+        "velocity R road 0 0\n"
+        "tyre T wheel road k=2e5 n=1.2 b=500\n"
+        ".tran 1e-3 0.05\n"
+        ".print tran v(wheel) i(t)\n"
+        ".end\n");
+    const auto force = out.values("i(t)");
+    const auto v = out.values("v(wheel)");
+    for (std::size_t r = 0; r < force.size(); ++r) {
+        EXPECT_NEAR(force[r], 400 * 9.81, 1e-6 * 400 * 9.81);
+        EXPECT_NEAR(v[r], 0.0, 1e-9);
+    }
+}
+
+}  // namespace
+}  // namespace gravelsim
