@@ -234,7 +234,8 @@ private:
     bool factor(std::span<const double> xdot, std::vector<double>& rhs) {
         values_.resize(dae_.nonzeros());
         dae_.jacobian(0.0, values_);
-        std::vector<Eigen::Triplet<double>> entries;
+        std::vector<Eigen::Triplet<double>>& entries = entries_;
+        entries.clear();
         const auto& starts = dae_.column_starts();
         const auto& rows = dae_.row_indices();
         for (std::size_t j = 0; j < n_; ++j) {
@@ -246,6 +247,14 @@ private:
                 else if (!xdot.empty()) rhs[static_cast<std::size_t>(r)] -= values_[slot] * xdot[j];
             }
         }
+        // The same block as last time (its linear part, or a nonlinear one
+        // that has not moved): its factors still hold. Every output row
+        // projects, so this is most calls on a network with a few nonlinear parts.
+        std::vector<double>& now = entry_values_;
+        now.resize(entries.size());
+        for (std::size_t e = 0; e < entries.size(); ++e) now[e] = entries[e].value();
+        if (factored_ && now == factored_values_) return true;
+        factored_ = false;
         Eigen::SparseMatrix<double> a(columns_, columns_);
         a.setFromTriplets(entries.begin(), entries.end());
         // The block's pattern is the DAE's, fixed for the run (explicit zeros
@@ -255,7 +264,10 @@ private:
             analysed_ = true;
         }
         lu_.factorize(a);
-        return lu_.info() == Eigen::Success;
+        if (lu_.info() != Eigen::Success) return false;
+        factored_values_ = now;
+        factored_ = true;
+        return true;
     }
 
     // x_a (+)= J_aa^-1 rhs.
@@ -274,8 +286,11 @@ private:
     std::vector<int> column_, row_;
     int columns_ = 0, rows_ = 0;
     std::vector<double> values_;
+    std::vector<Eigen::Triplet<double>> entries_;
+    std::vector<double> entry_values_, factored_values_;
     Eigen::SparseLU<Eigen::SparseMatrix<double>> lu_;
     bool analysed_ = false;
+    bool factored_ = false;
 };
 
 class NonlinearRun {
