@@ -29,7 +29,7 @@ const std::vector<ElementKind>& element_kinds() {
         {"spring", true, "spring NAME a b k=N/m [x0=m | f0=N]", "spring (inductor 1/k)", elements::build_spring},
         {"damper", true, "damper NAME a b b=N*s/m", "viscous damper (conductance b)", elements::build_damper},
         {"inerter", true, "inerter NAME a b m=kg", "inerter (capacitor m between a and b)", elements::build_inerter},
-        {"force", true, "force NAME on against F | SIN(...) | PULSE(...) | PWL(...)",
+        {"force", true, "force NAME on against F | SIN(...) | PULSE(...) | PWL(...) | F={expr}",
          "force source (current source into `on`)", elements::build_force},
         {"velocity", true, "velocity NAME node ref v | SIN(...) | ...", "velocity source (voltage source)",
          elements::build_velocity},

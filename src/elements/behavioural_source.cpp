@@ -406,6 +406,12 @@ std::unique_ptr<Element> build_behavioural_source(CardReader& reader) {
     return make_expression_source(reader, *a, *b, *voltage, BehaviouralSource::Output::voltage, "behavioural source");
 }
 
+std::unique_ptr<Element> make_behavioural_force(CardReader& reader, Unknown on, Unknown against,
+                                                const netlist::Value& law) {
+    // A current from `against` through the source into `on`, as the force card's.
+    return make_expression_source(reader, against, on, law, BehaviouralSource::Output::current, "behavioural force");
+}
+
 bool has_value_expression(const CardReader& reader) { return reader.find_option("value") != nullptr; }
 
 std::unique_ptr<Element> build_value_source(CardReader& reader, bool voltage) {

@@ -20,6 +20,9 @@ std::unique_ptr<Element> build_behavioural_source(CardReader& reader);
 std::unique_ptr<Element> build_diode(CardReader& reader);
 std::unique_ptr<Element> build_voltage_switch(CardReader& reader);
 std::unique_ptr<Element> build_tyre(CardReader& reader);
+// force NAME on against F={expr}: a B-source current into `on` (behavioural_source.cpp).
+std::unique_ptr<Element> make_behavioural_force(CardReader& reader, Unknown on, Unknown against,
+                                                const netlist::Value& law);
 std::unique_ptr<Element> build_stop(CardReader& reader);
 // E and G with VALUE={expr} (behavioural_source.cpp).
 bool has_value_expression(const CardReader& reader);

@@ -154,6 +154,13 @@ std::unique_ptr<Element> build_inerter(CardReader& reader) {
 
 std::unique_ptr<Element> build_force(CardReader& reader) {
     auto nodes = read_two_nodes(reader, "node the force pushes", "node it reacts on");
+    if (reader.find_option("f") != nullptr) {
+        // F={expr}: a law of the network's velocities, forces and time (semi-active control).
+        const netlist::Value* law = reader.option_text("f");
+        bool clean = reader.finish({"f"});
+        if (!nodes || law == nullptr || !clean) return nullptr;
+        return make_behavioural_force(reader, nodes->first, nodes->second, *law);
+    }
     auto spec = read_source_spec(reader, false);
     bool clean = reader.finish(no_options());
     if (!nodes || !spec || !clean) return nullptr;

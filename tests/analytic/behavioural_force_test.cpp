@@ -1,0 +1,71 @@
+// force NAME on against F={expr}: a behavioural force (semi-active control
+// laws) against closed forms. Continuous skyhook on a single mass, F = -c v,
+// is a damper to the inertial frame: the step response of a damped
+// oscillator; the same law written against the ground node and as a
+// function of time checks the sign convention (a positive F pushes `on` up).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "support/simulate.hpp"
+
+namespace gravelsim {
+namespace {
+
+using test_support::simulate;
+using test_support::Table;
+
+// Mass m on spring k to the ground, at rest, pushed by f0 from t = 0, with
+// a skyhook force -c v(top): v(t) = f0/(m wd) e^{-zeta wn t} sin(wd t).
+constexpr double m = 250.0, k = 16000.0, c = 1200.0, f0 = 500.0;
+
+double step_velocity(double t) {
+    const double wn = std::sqrt(k / m), zeta = c / (2.0 * std::sqrt(k * m));
+    const double wd = wn * std::sqrt(1.0 - zeta * zeta);
+    return f0 / (m * wd) * std::exp(-zeta * wn * t) * std::sin(wd * t);
+}
+
+TEST(BehaviouralForce, ContinuousSkyhook_IsTheDampedOscillatorsStepResponse) {
+    const Table out = simulate(
+        "* skyhook mass\n"
+        ".param c=1200\n"
+        "mass M top m=250\n"
+        "spring K top 0 k=16000\n"
+        "force push top 0 PULSE(0 500 0 1e-9 1e-9 10 20)\n"
+        "force sky top 0 F={-c*v(top)}\n"
+        ".tran 1e-3 2\n"
+        ".print tran v(top)\n"
+        ".end\n");
+    const auto time = out.values("time");
+    const auto v = out.values("v(top)");
+    double worst = 0.0, peak = 0.0;
+    for (std::size_t r = 0; r < time.size(); ++r) {
+        worst = std::max(worst, std::abs(v[r] - step_velocity(time[r])));
+        peak = std::max(peak, std::abs(step_velocity(time[r])));
+    }
+    std::printf("[ force ] continuous skyhook: %.3g of the peak off the closed form\n", worst / peak);
+    EXPECT_LT(worst, 1e-4 * peak);
+}
+
+TEST(BehaviouralForce, PositiveForcePushesOnUp_AsTheSourceForm) {
+    // The same push as a law of time (stepping just after t = 0, so the
+    // operating point sees no force, as under the PULSE): the two agree in sign and size.
+    const std::string head =
+        "* push\nmass M top m=250\nspring K top 0 k=16000\ndamper B top 0 b=1200\n";
+    const std::string tail = ".tran 1e-3 0.5\n.print tran v(top)\n.end\n";
+    const Table law = simulate(head + "force push top 0 F={500*u(time - 1e-9)}\n" + tail);
+    const Table source = simulate(head + "force push top 0 PULSE(0 500 0 1e-9 1e-9 10 20)\n" + tail);
+    const auto a = law.values("v(top)"), b = source.values("v(top)");
+    ASSERT_EQ(a.size(), b.size());
+    double peak = 0.0;
+    for (double x : b) peak = std::max(peak, std::abs(x));
+    ASSERT_GT(peak, 0.0);
+    for (std::size_t r = 0; r < a.size(); ++r) EXPECT_NEAR(a[r], b[r], 1e-4 * peak) << "row " << r;
+    EXPECT_GT(a[10], 0.0) << "a positive force moves `on` up";
+}
+
+}  // namespace
+}  // namespace gravelsim
