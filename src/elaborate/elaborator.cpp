@@ -1,8 +1,11 @@
 #include "gravelsim/elaborate/elaborator.hpp"
 
 #include <algorithm>
+#include <filesystem>
 
 #include <fmt/format.h>
+
+#include "gravelsim/diag/source_manager.hpp"
 
 #include "elaborator_impl.hpp"
 #include "gravelsim/util/suggest.hpp"
@@ -310,6 +313,13 @@ Unknown Elaborator::node(const netlist::Value& written) {
 
 std::optional<double> Elaborator::evaluate(const netlist::Value& written, bool spice_suffixes, std::string_view si_unit) {
     return evaluate_value(written, *frame_->params, diags_, spice_suffixes, si_unit);
+}
+
+std::string Elaborator::file_path(const netlist::Value& written) const {
+    std::filesystem::path path = written.text;
+    if (path.is_relative() && options_.sources != nullptr)
+        path = std::filesystem::path(options_.sources->path(written.loc.file)).parent_path() / path;
+    return path.string();
 }
 
 std::string Elaborator::qualified(std::string_view local_name) const { return frame_->prefix + to_lower(local_name); }

@@ -31,6 +31,7 @@ public:
     RoadProfilePtr road(const netlist::Value& name) override;
     DeviceModelPtr model(const netlist::Value& name, std::string_view type, std::string_view element_kind) override;
     [[nodiscard]] std::string qualified(std::string_view local_name) const override;
+    [[nodiscard]] std::string file_path(const netlist::Value& written) const override;
     Circuit& circuit() override { return *circuit_; }
     Diagnostics& diags() override { return diags_; }
     [[nodiscard]] const TranTiming& timing() const override { return timing_; }

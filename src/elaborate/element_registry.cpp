@@ -26,8 +26,10 @@ const std::vector<ElementKind>& element_kinds() {
          elements::build_voltage_switch},
         // Mechanical components in SI units (mobility analogy), mapped in elements/mechanical.cpp.
         {"mass", true, "mass NAME node m=kg", "mass to the inertial ground (capacitor m)", elements::build_mass},
-        {"spring", true, "spring NAME a b k=N/m [x0=m | f0=N]", "spring (inductor 1/k)", elements::build_spring},
-        {"damper", true, "damper NAME a b b=N*s/m", "viscous damper (conductance b)", elements::build_damper},
+        {"spring", true, "spring NAME a b (k=N/m [x0=m | f0=N] | curve=(d,f ...) [x0=m] [interp=pchip])",
+         "spring (inductor 1/k; with curve= a measured characteristic)", elements::build_spring},
+        {"damper", true, "damper NAME a b (b=N*s/m | curve=(v,f ...) [interp=pchip])",
+         "viscous damper (conductance b; with curve= a measured characteristic)", elements::build_damper},
         {"inerter", true, "inerter NAME a b m=kg", "inerter (capacitor m between a and b)", elements::build_inerter},
         {"force", true, "force NAME on against F | SIN(...) | PULSE(...) | PWL(...) | F={expr}",
          "force source (current source into `on`)", elements::build_force},

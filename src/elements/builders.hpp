@@ -20,6 +20,9 @@ std::unique_ptr<Element> build_behavioural_source(CardReader& reader);
 std::unique_ptr<Element> build_diode(CardReader& reader);
 std::unique_ptr<Element> build_voltage_switch(CardReader& reader);
 std::unique_ptr<Element> build_tyre(CardReader& reader);
+// spring/damper NAME a b curve=...: a measured characteristic (tabulated.cpp).
+std::unique_ptr<Element> build_tabulated_spring(CardReader& reader, Unknown a, Unknown b);
+std::unique_ptr<Element> build_tabulated_damper(CardReader& reader, Unknown a, Unknown b);
 // force NAME on against F={expr}: a B-source current into `on` (behavioural_source.cpp).
 std::unique_ptr<Element> make_behavioural_force(CardReader& reader, Unknown on, Unknown against,
                                                 const netlist::Value& law);

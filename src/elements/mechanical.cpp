@@ -105,6 +105,14 @@ std::unique_ptr<Element> build_mass(CardReader& reader) {
 
 std::unique_ptr<Element> build_spring(CardReader& reader) {
     auto nodes = read_two_nodes(reader, "first node", "second node");
+    if (reader.find_option("curve") != nullptr) {
+        if (const netlist::Item* k = reader.find_option("k")) {
+            reader.error(k->name_loc, fmt::format("{}: give the stiffness k= or a curve=, not both", reader.name()));
+            return nullptr;
+        }
+        if (!nodes) return nullptr;
+        return build_tabulated_spring(reader, nodes->first, nodes->second);
+    }
     auto k = required_option(reader, "k", "N/m", "spring NAME a b k=N/m [x0=m | f0=N]");
     auto x0 = reader.option_si("x0", "m");
     auto f0 = reader.option_si("f0", "N");
@@ -132,6 +140,14 @@ std::unique_ptr<Element> build_spring(CardReader& reader) {
 
 std::unique_ptr<Element> build_damper(CardReader& reader) {
     auto nodes = read_two_nodes(reader, "first node", "second node");
+    if (reader.find_option("curve") != nullptr) {
+        if (const netlist::Item* b = reader.find_option("b")) {
+            reader.error(b->name_loc, fmt::format("{}: give the damping b= or a curve=, not both", reader.name()));
+            return nullptr;
+        }
+        if (!nodes) return nullptr;
+        return build_tabulated_damper(reader, nodes->first, nodes->second);
+    }
     auto b = required_option(reader, "b", "N*s/m|Ns/m", "damper NAME a b b=N*s/m");
     bool clean = reader.finish({"b"});
     if (!nodes || !b || !clean) return nullptr;

@@ -34,6 +34,8 @@ public:
     virtual DeviceModelPtr model(const netlist::Value& name, std::string_view type, std::string_view element_kind) = 0;
     // The flattened, lower-case name of a name written on the card ("x1.r1").
     [[nodiscard]] virtual std::string qualified(std::string_view local_name) const = 0;
+    // A file named on the card, relative to the netlist that names it.
+    [[nodiscard]] virtual std::string file_path(const netlist::Value& written) const = 0;
     virtual Circuit& circuit() = 0;
     virtual Diagnostics& diags() = 0;
     [[nodiscard]] virtual const TranTiming& timing() const = 0;
