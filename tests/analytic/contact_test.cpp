@@ -137,6 +137,42 @@ TEST(Contact, DampedProgressiveStop_MatchesAnIndependentIntegration) {
     EXPECT_LT(*std::max_element(v.begin(), v.end()), -undamped.v1);
 }
 
+// Energy: after each contact the stop has kept nothing (its compression is
+// gone), so what it took is what its damping dissipated, and the force's
+// work F0 |x| is the mass's kinetic energy, the spring's energy and that.
+// Without damping the stop gives everything back.
+void expect_energy_balance(const std::string& stop_options, bool dissipates) {
+    const Table out = simulate("* energy\n"
+                               "mass M top m=2\n"
+                               "spring K top 0 k=100\n"
+                               "force F top 0 PULSE(0 -40 0 1e-9 1e-9 10 20)\n"
+                               "stop S top 0 gap=0.05 " + stop_options + "\n"
+                               ".tran 1e-3 0.3\n"
+                               ".print tran x(top) v(top) e(s) i(s)\n"
+                               ".end\n");
+    const auto x = out.values("x(top)"), v = out.values("v(top)"), taken = out.values("e(s)");
+    const auto force = out.values("i(s)");
+    int checked = 0;
+    double largest = 0.0, scale = 0.0;
+    for (double xr : x) scale = std::max(scale, f0 * -xr);  // the most work the force did
+    for (std::size_t r = 0; r < x.size(); ++r) {
+        if (x[r] <= -gap) continue;  // in contact: the stop holds energy (its force may be clipped to 0)
+        const double input = f0 * -x[r];
+        const double stored = 0.5 * m * v[r] * v[r] + 0.5 * ks * x[r] * x[r];
+        EXPECT_NEAR(taken[r], input - stored, 1e-4 * scale) << "row " << r;
+        largest = std::max(largest, taken[r]);
+        ++checked;
+    }
+    EXPECT_GT(checked, 20);
+    if (dissipates) EXPECT_GT(largest, 0.1) << "the damped stop should take energy";
+    else EXPECT_LT(largest, 1e-4 * scale) << "an undamped stop gives back what it took";
+}
+
+TEST(Contact, EnergyBalance_DampedAndUndampedStops) {
+    expect_energy_balance("k=2e5 n=1.5 b=40", true);
+    expect_energy_balance("k=2e5 n=1.5", false);
+}
+
 TEST(Contact, TyreCarriesTheWeightAtItsStaticCompression) {
     // A 400 kg corner on a 2e5 N/m tyre with n = 1.2: k delta^n = m g.
     const Table out = simulate(
