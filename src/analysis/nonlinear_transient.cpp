@@ -7,6 +7,7 @@
 // as written (no capacitor loop through voltage sources, no inductor cutset
 // of current sources).
 #include <algorithm>
+#include <deque>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -382,12 +383,15 @@ public:
                 std::string reason = fmt::format("it needs more than {} steps ({})", max_steps_,
                                                  spec_.options.max_steps_given ? ".options maxsteps"
                                                                                : "the run's step budget; .options maxsteps raises it");
+                if (stats_events_ > 0) reason += fmt::format("; {} switching events located so far", stats_events_);
+                reason += recurring_events_hint(reached);
                 throw SimulationError(fmt::format("transient analysis stopped at t = {:.9g} s: {}", reached, reason),
                                       reached, reason);
             }
             throw_if_stopped(stop, reached);
             if (event && next_row_ < grid_.size()) {
                 check(IDAGetRootInfo(mem, roots_found_.data()), "IDAGetRootInfo");
+                remember_event(reached);
                 if (dae_.cross_roots(roots_found_)) restart_after_event(reached, next_break);
                 continue;
             }
@@ -422,6 +426,27 @@ public:
     }
 
 private:
+    // The last few events, to tell a run that crawls because its events
+    // recur without end (a sliding mode) from one that is merely long.
+    static constexpr std::size_t recent_event_count = 50;
+    void remember_event(double t) {
+        for (std::size_t k = 0; k < roots_found_.size(); ++k)
+            if (roots_found_[k] != 0) last_event_owner_ = dae_.root_owner(k).name();
+        recent_events_.push_back(t);
+        if (recent_events_.size() > recent_event_count) recent_events_.pop_front();
+    }
+    std::string recurring_events_hint(double t) const {
+        if (recent_events_.size() < recent_event_count) return {};
+        const double span = recent_events_.back() - recent_events_.front();
+        if (!(span <= 1e-6 * std::max(tran_.tstop, t))) return {};
+        return fmt::format(
+            "; the last {} switching events (the latest of '{}') all fell within {:.3g} s before it: a law that "
+            "switches on a quantity its own switch drives back (a sliding mode, such as on-off control switched "
+            "exactly where a velocity is zero) makes its events recur without end; spread the switch over a small "
+            "band (u2() of the quantity over a tolerance) or use a continuous law",
+            recent_events_.size(), last_event_owner_, span);
+    }
+
     // A switch changed state at t: the states carry on, the algebraic
     // unknowns jump to the new network's values, and IDAS restarts at low
     // order with a fresh factorisation.
@@ -599,6 +624,8 @@ private:
     bool suppress_algebraic_ = false;
     std::vector<int> roots_found_;
     long stats_events_ = 0;
+    std::deque<double> recent_events_;
+    std::string last_event_owner_;
     TransientStats stats_;
 };
 

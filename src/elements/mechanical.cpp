@@ -84,6 +84,14 @@ std::optional<std::pair<Unknown, Unknown>> read_two_nodes(CardReader& reader, co
     return std::pair{*a, *b};
 }
 
+// A card with curve= takes no linear coefficient beside it.
+bool only_the_curve(CardReader& reader, const char* key, const char* what) {
+    const netlist::Item* given = reader.find_option(key);
+    if (given == nullptr) return true;
+    reader.error(given->name_loc, fmt::format("{}: give the {} {}= or a curve=, not both", reader.name(), what, key));
+    return false;
+}
+
 }  // namespace
 
 std::unique_ptr<Element> build_mass(CardReader& reader) {
@@ -106,11 +114,7 @@ std::unique_ptr<Element> build_mass(CardReader& reader) {
 std::unique_ptr<Element> build_spring(CardReader& reader) {
     auto nodes = read_two_nodes(reader, "first node", "second node");
     if (reader.find_option("curve") != nullptr) {
-        if (const netlist::Item* k = reader.find_option("k")) {
-            reader.error(k->name_loc, fmt::format("{}: give the stiffness k= or a curve=, not both", reader.name()));
-            return nullptr;
-        }
-        if (!nodes) return nullptr;
+        if (!nodes || !only_the_curve(reader, "k", "stiffness")) return nullptr;
         return build_tabulated_spring(reader, nodes->first, nodes->second);
     }
     auto k = required_option(reader, "k", "N/m", "spring NAME a b k=N/m [x0=m | f0=N]");
@@ -141,11 +145,7 @@ std::unique_ptr<Element> build_spring(CardReader& reader) {
 std::unique_ptr<Element> build_damper(CardReader& reader) {
     auto nodes = read_two_nodes(reader, "first node", "second node");
     if (reader.find_option("curve") != nullptr) {
-        if (const netlist::Item* b = reader.find_option("b")) {
-            reader.error(b->name_loc, fmt::format("{}: give the damping b= or a curve=, not both", reader.name()));
-            return nullptr;
-        }
-        if (!nodes) return nullptr;
+        if (!nodes || !only_the_curve(reader, "b", "damping")) return nullptr;
         return build_tabulated_damper(reader, nodes->first, nodes->second);
     }
     auto b = required_option(reader, "b", "N*s/m|Ns/m", "damper NAME a b b=N*s/m");

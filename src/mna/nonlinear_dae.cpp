@@ -259,6 +259,12 @@ void NonlinearDae::roots(double t, std::span<const double> x, std::span<double> 
     }
 }
 
+const Element& NonlinearDae::root_owner(std::size_t k) const {
+    const auto after = std::upper_bound(first_root_.begin(), first_root_.end(), k);
+    const auto i = static_cast<std::size_t>(after - first_root_.begin()) - 1;
+    return *system_.nonlinear_elements()[std::min(i, loads_.size() - 1)];
+}
+
 void NonlinearDae::initial_guess(std::span<double> x) const {
     for (const NonlinearLoad* load : loads_) load->initial_guess(x);
 }

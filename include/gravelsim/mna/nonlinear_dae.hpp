@@ -29,6 +29,8 @@ class NonlinearDae {
 public:
     explicit NonlinearDae(const MnaSystem& system);
 
+    // The element whose root functions include root k (for messages).
+    [[nodiscard]] const Element& root_owner(std::size_t k) const;
     // Each element's starting values for a DC Newton iteration from nothing (NonlinearLoad::initial_guess).
     void initial_guess(std::span<double> x) const;
     [[nodiscard]] const MnaSystem& system() const { return system_; }
