@@ -24,6 +24,7 @@
 #include "gravelsim/analysis/simulation_error.hpp"
 #include "gravelsim/analysis/stop_request.hpp"
 #include "gravelsim/mna/nonlinear_dae.hpp"
+#include "gravelsim/analysis/signal_history.hpp"
 #include "gravelsim/sundials/handles.hpp"
 #include "gravelsim/sundials/serial_kernels.hpp"
 #include "newton_operating_point.hpp"
@@ -46,6 +47,7 @@ constexpr double newton_slack = 1e3;
 struct CallbackState {
     NonlinearDae& dae;
     const Circuit& circuit;
+    const DelayedSignals* history;  // the delay lines' past, for probes and quadratures
     std::vector<double> scratch;  // a residual the Jacobian callback evaluates to load the elements
     std::vector<double> values;   // Jacobian values on the pattern
     std::vector<sunindextype> sparse_starts;
@@ -59,9 +61,10 @@ struct CallbackState {
     std::vector<double> root_x;
 };
 
-SourceContext at_time(double t) {
+SourceContext at_time(double t, const DelayedSignals* history = nullptr) {
     SourceContext ctx;
     ctx.t = t;
+    ctx.history = history;
     return ctx;
 }
 
@@ -92,7 +95,7 @@ int quadrature_callback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector q, void
         SolutionView view{t, {N_VGetArrayPointer(y), n}, {N_VGetArrayPointer(yp), n}, {}};
         const auto& integrands = state->circuit.integrands;
         double* out = N_VGetArrayPointer(q);
-        for (std::size_t i = 0; i < integrands.size(); ++i) out[i] = integrands[i]->value(view, at_time(t));
+        for (std::size_t i = 0; i < integrands.size(); ++i) out[i] = integrands[i]->value(view, at_time(t, state->history));
         return 0;
     } catch (const std::exception& e) {
         state->failure = e.what();
@@ -301,7 +304,13 @@ public:
           quadratures_(system.circuit().integrands.size()), y_(n_, ctx_), yp_(n_, ctx_), out_(n_, ctx_),
           out_rate_(n_, ctx_), id_(n_, ctx_), atol_(n_, ctx_), q_(std::max<std::size_t>(quadratures_, 1), ctx_),
           q_out_(std::max<std::size_t>(quadratures_, 1), ctx_), ida_(ctx_),
-          state_{dae_, system.circuit(), std::vector<double>(n_), std::vector<double>(dae_.nonzeros()), {}, {}, {}, {}, {}, {}} {}
+          state_{dae_, system.circuit(), &history_, std::vector<double>(n_), std::vector<double>(dae_.nonzeros()), {}, {}, {},
+                 {}, {}, {}} {
+        // The delay lines' sensed signals are kept from the accepted steps.
+        for (const auto& e : system.circuit().elements())
+            if (auto d = e->delay_spec()) history_.add_channel(*e, *d->sense, d->delay);
+        if (!history_.empty()) dae_.set_history(&history_);
+    }
 
     TransientStats execute(const TransientStart& start, TransientSink& sink, const StopRequest* stop) {
         if (tran_.uic) {
@@ -319,6 +328,7 @@ public:
         }
         std::fill(yp_.data().begin(), yp_.data().end(), 0.0);
         std::copy(dae_.differential().begin(), dae_.differential().end(), id_.data().begin());
+        record_history(0.0);
 
         // IDA clones its work vectors from y and y': they carry the max norm.
         // An RMS norm over thousands of unknowns lets the few that move most
@@ -348,7 +358,11 @@ public:
         check(IDASetJacFn(mem, dense_ ? dense_jacobian_callback : sparse_jacobian_callback), "IDASetJacFn");
         max_steps_ = step_budget(sys_, spec_, grid_.size(), breakpoints_.size());
         check(IDASetMaxNumSteps(mem, max_steps_), "IDASetMaxNumSteps");
-        if (tran_.tmax) check(IDASetMaxStep(mem, *tran_.tmax), "IDASetMaxStep");
+        // A step longer than the shortest delay would need delayed values
+        // from inside the step itself, which the history does not have yet.
+        double max_step = tran_.tmax.value_or(0.0);
+        if (!history_.empty()) max_step = max_step > 0 ? std::min(max_step, history_.shortest_delay()) : history_.shortest_delay();
+        if (max_step > 0) check(IDASetMaxStep(mem, max_step), "IDASetMaxStep");
         if (dae_.root_count() > 0) {
             if (suppress_algebraic_) {
                 state_.project = [this](double t, std::span<double> x, std::span<const double> xdot) {
@@ -377,6 +391,7 @@ public:
             if (flag < 0) fail(flag, "IDASolve");
             const bool corner = flag == IDA_TSTOP_RETURN;
             const bool event = flag == IDA_ROOT_RETURN;
+            record_history(reached);
             const double last_row = corner ? reached + corner_tolerance(tran_.tstop) : reached;
             while (next_row_ < grid_.size() && grid_[next_row_] <= last_row) emit_interpolated(sink, grid_[next_row_], reached);
             if (++steps_taken > max_steps_) {
@@ -478,6 +493,7 @@ private:
         if (flag < 0) fail(flag, "IDACalcIC");
         check(IDAGetConsistentIC(ida_.get(), y_.get(), yp_.get()), "IDAGetConsistentIC");
         if (algebraic_.rates(t, y_.data(), yp_.data())) check(IDAReInit(ida_.get(), t, y_.get(), yp_.get()), "IDAReInit");
+        record_history(t);
         if (quadratures_ > 0) check(IDAQuadReInit(ida_.get(), q_.get()), "IDAQuadReInit");
         set_stop(t, next_break);
     }
@@ -513,6 +529,7 @@ private:
     // rates_at: where the algebraic unknowns' rates read the sources' slopes.
     void make_consistent(double t, double rates_at) {
         if (algebraic_.rates(rates_at, y_.data(), yp_.data())) {
+            record_history(t);
             check(IDAReInit(ida_.get(), t, y_.get(), yp_.get()), "IDAReInit");
             structure_hint_.clear();
             return;
@@ -532,9 +549,13 @@ private:
               double /*reached*/) {
         std::span<const double> integrals(q_.data().data(), quadratures_);
         SolutionView view{t, x, sink.needs_rates() ? xdot : std::span<const double>{}, integrals};
-        sink.row(view, at_time(t));
+        sink.row(view, at_time(t, &history_));
         ++next_row_;
         ++stats_.rows;
+    }
+
+    void record_history(double t) {
+        if (!history_.empty()) history_.record(t, y_.data(), yp_.data());
     }
 
     void emit_interpolated(TransientSink& sink, double t, double reached) {
@@ -556,7 +577,7 @@ private:
             integrals = std::span<const double>(q_out_.data().data(), quadratures_);
         }
         SolutionView view{t, out_.data(), rates, integrals};
-        sink.row(view, at_time(t));
+        sink.row(view, at_time(t, &history_));
         ++next_row_;
         ++stats_.rows;
     }
@@ -624,6 +645,7 @@ private:
     bool suppress_algebraic_ = false;
     std::vector<int> roots_found_;
     long stats_events_ = 0;
+    SignalHistory history_;
     std::deque<double> recent_events_;
     std::string last_event_owner_;
     TransientStats stats_;

@@ -21,6 +21,15 @@ std::vector<std::pair<Unknown, Unknown>> declared_charges(const NonlinearLoad& l
     return entries;
 }
 
+// What the frequency terms add at omega = 0: a delay line at rest, where
+// u(t - tau) = u(t) (the DC operating point's entries beyond G).
+std::vector<FrequencyTerms::Entry> at_rest_entries(const MnaSystem& system) {
+    std::vector<FrequencyTerms::Entry> entries;
+    for (const auto& e : system.circuit().elements())
+        if (const FrequencyTerms* terms = e->frequency_terms()) terms->ac_entries(0.0, entries);
+    return entries;
+}
+
 // G with explicit zeros wherever a nonlinear element writes dF/dx or dQ/dx,
 // so one pattern serves G + dF/dx + cj (C + dQ/dx).
 LinearDae with_nonlinear_pattern(const MnaSystem& system) {
@@ -35,6 +44,8 @@ LinearDae with_nonlinear_pattern(const MnaSystem& system) {
             if (linear.c_values()[slot] != 0.0) c.push_back({row, static_cast<int>(j), linear.c_values()[slot]});
         }
     }
+    for (const auto& entry : at_rest_entries(system))
+        if (entry.row != ground && entry.col != ground) g.push_back({entry.row, entry.col, 0.0});
     for (const Element* e : system.nonlinear_elements()) {
         for (const auto& [row, col] : declared_entries(*e->nonlinear()))
             if (row != ground && col != ground) g.push_back({row, col, 0.0});
@@ -47,14 +58,6 @@ LinearDae with_nonlinear_pattern(const MnaSystem& system) {
 }  // namespace
 
 NonlinearDae::NonlinearDae(const MnaSystem& system) : system_(system), pattern_(with_nonlinear_pattern(system)) {
-    for (const auto& e : system.circuit().elements()) {
-        // A delay line's DC and AC entries live outside G and C (its frequency terms).
-        if (e->delay_spec()) {
-            throw NonlinearNetworkError(fmt::format(
-                "{} '{}': delay lines in a network with nonlinear elements are not supported yet", e->kind(),
-                e->name()));
-        }
-    }
     auto slot_of = [&](int row, int col) {
         const auto& starts = pattern_.column_starts();
         const auto& rows = pattern_.row_indices();
@@ -62,6 +65,11 @@ NonlinearDae::NonlinearDae(const MnaSystem& system) : system_(system), pattern_(
         auto end = rows.begin() + starts[static_cast<std::size_t>(col) + 1];
         return static_cast<int>(std::lower_bound(begin, end, row) - rows.begin());
     };
+    // A delay line's DC entries (its frequency terms at omega = 0) live outside G.
+    for (const auto& entry : at_rest_entries(system)) {
+        if (entry.row == ground || entry.col == ground) continue;
+        at_rest_.push_back({entry.row, entry.col, entry.value.real(), slot_of(entry.row, entry.col)});
+    }
     differential_ = pattern_.differential();
     differential_rows_.assign(size(), false);
     for (std::size_t j = 0; j < size(); ++j)
@@ -191,8 +199,14 @@ void NonlinearDae::load(double t, std::span<const double> x, std::span<const dou
 void NonlinearDae::residual(const SourceContext& ctx, std::span<const double> x, std::span<const double> xdot,
                             std::span<double> r, double scale, bool with_jacobian) {
     load(ctx.t, x, xdot, ctx.operating_point || xdot.empty(), with_jacobian);
-    system_.sources(ctx, r);
+    loaded_at_rest_ = ctx.operating_point;
+    SourceContext with_history = ctx;
+    if (with_history.history == nullptr && !ctx.operating_point) with_history.history = history_;
+    system_.sources(with_history, r);
     for (std::size_t i = 0; i < r.size(); ++i) r[i] = scale * r[i] - f_[i];
+    if (ctx.operating_point) {
+        for (const AtRest& e : at_rest_) r[static_cast<std::size_t>(e.row)] -= e.value * x[static_cast<std::size_t>(e.col)];
+    }
     if (xdot.empty()) {
         std::vector<double> zero(size(), 0.0);
         pattern_.residual_from(x, zero, r);
@@ -207,6 +221,12 @@ void NonlinearDae::residual(const SourceContext& ctx, std::span<const double> x,
 }
 
 void NonlinearDae::jacobian(double cj, std::span<double> values) const {
+    jacobian_values(cj, values);
+    if (!loaded_at_rest_) return;
+    for (const AtRest& e : at_rest_) values[static_cast<std::size_t>(e.slot)] += e.value;
+}
+
+void NonlinearDae::jacobian_values(double cj, std::span<double> values) const {
     const auto& g = pattern_.g_values();
     const auto& c = pattern_.c_values();
     for (std::size_t s = 0; s < values.size(); ++s) values[s] = g[s] + cj * c[s];
@@ -223,6 +243,7 @@ void NonlinearDae::residual_rate(double t, std::span<const double> x, std::span<
     SourceContext ctx;
     ctx.t = t;
     ctx.derivative = 1;
+    ctx.history = history_;
     system_.sources(ctx, out);
     std::vector<double> f_rate(size(), 0.0);
     load(t, x, {}, false, true, f_rate);
@@ -232,8 +253,9 @@ void NonlinearDae::residual_rate(double t, std::span<const double> x, std::span<
 LinearDae NonlinearDae::linearised(double t, std::span<const double> x) {
     // With the Jacobian, the charges' slopes at x come too: the small-signal capacitances.
     load(t, x, {}, true, true);
+    // Without the delay lines' DC entries: AC adds their e^{-j omega tau} itself.
     std::vector<double> values(nonzeros());
-    jacobian(0.0, values);
+    jacobian_values(0.0, values);
     std::vector<double> capacitance(pattern_.c_values());
     for (std::size_t k = 0; k < charge_slot_.size(); ++k)
         if (charge_slot_[k] >= 0) capacitance[static_cast<std::size_t>(charge_slot_[k])] += charge_jacobian_[k];

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "gravelsim/mna/linear_dae.hpp"
+#include "gravelsim/circuit/delayed_signals.hpp"
 #include "gravelsim/mna/mna_system.hpp"
 
 namespace gravelsim {
@@ -54,6 +55,10 @@ public:
     // terms the elements add to dF/dx).
     void jacobian(double cj, std::span<double> values) const;
 
+    // The accepted past a delay line reads in a transient (outside the
+    // operating point); the analysis that keeps it sets it.
+    void set_history(const DelayedSignals* history) { history_ = history; }
+
     // dr/dt at fixed x and x': dF_nl/dt - B'(t), for the algebraic rates of a consistent start.
     void residual_rate(double t, std::span<const double> x, std::span<double> out);
 
@@ -79,6 +84,8 @@ private:
               bool with_jacobian, std::span<double> f_rate = {});
 
     void group_batches();
+    // jacobian() without the delay lines' DC entries.
+    void jacobian_values(double cj, std::span<double> values) const;
 
     const MnaSystem& system_;
     LinearDae pattern_;
@@ -99,6 +106,14 @@ private:
     std::vector<std::size_t> first_mode_, first_root_;
     // Loads evaluated together in F-only residuals (NonlinearLoad::batch_signature),
     // and the indices of those that are not.
+    struct AtRest {
+        int row, col;
+        double value;
+        int slot;
+    };
+    std::vector<AtRest> at_rest_;
+    bool loaded_at_rest_ = false;  // the last residual was an operating point's
+    const DelayedSignals* history_ = nullptr;
     std::vector<std::unique_ptr<LoadBatch>> batches_;
     std::vector<std::size_t> unbatched_;
     [[nodiscard]] std::span<const int> modes_of(std::size_t i) const {
