@@ -313,15 +313,11 @@ public:
     }
 
     TransientStats execute(const TransientStart& start, TransientSink& sink, const StopRequest* stop) {
-        if (tran_.uic) {
-            throw SimulationError(
-                "'.tran ... uic' in a network with nonlinear elements (B sources) is not supported yet: it needs a "
-                "consistent start from the given values; start from the operating point instead");
-        }
         grid_ = output_grid(tran_);
         breakpoints_ = sys_.breakpoints(0.0, tran_.tstop);
         std::copy(start.x.begin(), start.x.end(), y_.data().begin());
-        if (!dae_.modes().empty()) {
+        if (tran_.uic) states_from_charges(start);
+        if (!dae_.modes().empty() && !tran_.uic) {
             // The switches' states at the operating point, settled on this run's own equations.
             const std::vector<double> x0 = solve_newton_operating_point(sys_, 0.0, start.x, &dae_);
             std::copy(x0.begin(), x0.end(), y_.data().begin());
@@ -379,6 +375,14 @@ public:
         }
         std::size_t next_break = 0;
         set_stop(0.0, next_break);
+        if (tran_.uic) {
+            // The states as given; the algebraic unknowns and every rate from them.
+            const int flag = IDACalcIC(mem, IDA_YA_YDP_INIT,
+                                       std::min(1e-3 * tran_.tstep, 0.5 * next_stop(next_break)));
+            if (flag < 0) fail(flag, "IDACalcIC");
+            check(IDAGetConsistentIC(mem, y_.get(), yp_.get()), "IDAGetConsistentIC");
+            if (!dae_.modes().empty()) dae_.settle_modes(0.0, y_.data());
+        }
         make_consistent(0.0, 0.0);
         set_stop(0.0, next_break);
         throw_if_stopped(stop, 0.0);
@@ -441,6 +445,46 @@ public:
     }
 
 private:
+    // Under UIC the states start from the charges the elements give (C x0 and
+    // each IC=, a stop's gap): C restricted to the states, solved for them.
+    void states_from_charges(const TransientStart& start) {
+        const LinearDae& linear = sys_.dae();
+        std::vector<int> column(n_, -1), row(n_, -1);
+        int columns = 0, rows = 0;
+        for (std::size_t j = 0; j < n_; ++j)
+            if (dae_.differential()[j] != 0.0) column[j] = columns++;
+        for (std::size_t i = 0; i < n_; ++i)
+            if (dae_.differential_rows()[i]) row[i] = rows++;
+        std::vector<Eigen::Triplet<double>> entries;
+        for (std::size_t j = 0; j < n_; ++j) {
+            for (int s = linear.column_starts()[j]; s < linear.column_starts()[j + 1]; ++s) {
+                const auto slot = static_cast<std::size_t>(s);
+                const int i = linear.row_indices()[slot];
+                const double c = linear.c_values()[slot];
+                if (c != 0.0 && row[static_cast<std::size_t>(i)] >= 0 && column[j] >= 0)
+                    entries.emplace_back(row[static_cast<std::size_t>(i)], column[j], c);
+            }
+        }
+        const std::string refusal =
+            "'.tran ... uic' in this network: its states are not determined by their initial charges (a nonlinear "
+            "charge, such as a diode's CJO or TT, or capacitors that share their charge); start from the "
+            "operating point instead";
+        if (columns != rows || columns == 0) throw SimulationError(refusal);
+        Eigen::SparseMatrix<double> c(rows, columns);
+        c.setFromTriplets(entries.begin(), entries.end());
+        Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+        lu.compute(c);
+        if (lu.info() != Eigen::Success) throw SimulationError(refusal);
+        Eigen::VectorXd charge(rows);
+        for (std::size_t i = 0; i < n_; ++i)
+            if (row[i] >= 0) charge[row[i]] = start.charges.empty() ? 0.0 : start.charges[i];
+        const Eigen::VectorXd states = lu.solve(charge);
+        if (lu.info() != Eigen::Success || !states.allFinite()) throw SimulationError(refusal);
+        auto y = y_.data();
+        for (std::size_t j = 0; j < n_; ++j)
+            if (column[j] >= 0) y[j] = states[column[j]];
+    }
+
     // The last few events, to tell a run that crawls because its events
     // recur without end (a sliding mode) from one that is merely long.
     static constexpr std::size_t recent_event_count = 50;

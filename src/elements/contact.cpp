@@ -82,6 +82,13 @@ public:
         g.touches(reacting_, *this);
     }
 
+    // Under UIC a stop starts open by its gap (its row's C is -1 on delta);
+    // a tyre starts just touching (delta = 0), as the law asks.
+    void add_initial_charge(std::span<const double> x0, std::span<double> charge) const override {
+        if (!gap_) return;
+        charge[static_cast<std::size_t>(delta_)] -= -*gap_ - x0[static_cast<std::size_t>(delta_)];
+    }
+
     // i(NAME): the contact force, pushing the pushed node (positive in contact).
     std::optional<double> current(const SolutionView& s, const SourceContext&) const override {
         return law_.at(s.value(delta_), s.value(reacting_) - s.value(pushed_)).force;

@@ -47,6 +47,11 @@ public:
     std::optional<double> current(const SolutionView& s, const SourceContext&) const override {
         return curve_.at(argument(s.x)).y;
     }
+    // Under UIC a spring starts at its x0= (0 without it); its row's C is -1 on d.
+    void add_initial_charge(std::span<const double> x0, std::span<double> charge) const override {
+        if (!deflection_ || !x0_) return;
+        charge[static_cast<std::size_t>(*deflection_)] -= *x0_ - x0[static_cast<std::size_t>(*deflection_)];
+    }
     std::pair<Unknown, Unknown> terminals() const override { return {a_, b_}; }
 
 private:

@@ -173,6 +173,30 @@ TEST(Contact, EnergyBalance_DampedAndUndampedStops) {
     expect_energy_balance("k=2e5 n=1.5", false);
 }
 
+TEST(Contact, UnderUic_TheWeightDropsTheMassOntoTheStop) {
+    // Under UIC the spring starts unloaded and the stop open by its gap, so
+    // the weight m g = 40 N is the same step as the force of the drop above.
+    const LinearDrop exact;
+    const Table out = simulate(
+        "* mass falling onto a stop from an unloaded spring\n"
+        "mass M top m=2 g=20\n"
+        "spring K top 0 k=100\n"
+        "stop S top 0 gap=0.05 k=8000\n"
+        ".tran 1e-3 0.3 uic\n"
+        ".print tran v(top) i(s)\n"
+        ".end\n");
+    const auto time = out.values("time");
+    const auto v = out.values("v(top)");
+    double worst = 0.0, peak = 0.0;
+    for (std::size_t r = 0; r < time.size(); ++r) {
+        if (time[r] > 2 * exact.t1 + exact.tc) break;
+        worst = std::max(worst, std::abs(v[r] - exact.velocity(time[r])));
+        peak = std::max(peak, std::abs(exact.velocity(time[r])));
+    }
+    std::printf("[ contact ] under uic: %.3g of the peak off the closed form\n", worst / peak);
+    EXPECT_LT(worst, 1e-4 * peak);
+}
+
 TEST(Contact, TyreCarriesTheWeightAtItsStaticCompression) {
     // A 400 kg corner on a 2e5 N/m tyre with n = 1.2: k delta^n = m g.
     const Table out = simulate(
