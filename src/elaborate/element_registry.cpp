@@ -45,7 +45,7 @@ const std::vector<ElementKind>& element_kinds() {
          "tyre that only pushes, lifts off and touches down (ElastoGap contact)", elements::build_tyre},
         {"stop", true, "stop NAME upper lower gap=m k=N/m [b=N*s/m] [n=1]",
          "bump or rebound stop (ElastoGap contact after the gap closes)", elements::build_stop},
-        {"actuator", true, "actuator NAME on against sense=EXPR [delay=s] [gain=g]",
+        {"actuator", true, "actuator NAME on against sense=EXPR [delay=s] [gain=g] [lag=s]",
          "delayed controlled force (active suspension)", elements::build_actuator},
         {"delay", true, "delay NAME n+ n- sense=EXPR [delay=s] [gain=g]", "delay line (delayed controlled voltage)",
          elements::build_delay_line},

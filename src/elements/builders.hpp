@@ -46,6 +46,9 @@ std::unique_ptr<Element> build_delay_line(CardReader& reader);
 
 // The electrical elements the mechanical ones map onto; `kind` names the
 // component in messages ("spring", not "inductor").
+// G: a current gm * (v(c) - v(d)) from a through the source to b.
+std::unique_ptr<Element> make_vccs(std::string name, SourceLoc loc, Unknown a, Unknown b, Unknown c, Unknown d,
+                                   double gm, const char* kind);
 std::unique_ptr<Element> make_conductance(std::string name, SourceLoc loc, Unknown a, Unknown b, double g,
                                           const char* kind);
 std::unique_ptr<Element> make_capacitor(std::string name, SourceLoc loc, Unknown a, Unknown b, double c,

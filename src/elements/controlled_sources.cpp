@@ -37,9 +37,10 @@ private:
 // G: a current gm * (v(c) - v(d)) from a through the source to b.
 class Vccs final : public Element {
 public:
-    Vccs(std::string name, SourceLoc loc, Unknown a, Unknown b, Unknown c, Unknown d, double gm)
-        : Element(std::move(name), loc), a_(a), b_(b), c_(c), d_(d), gm_(gm) {}
-    const char* kind() const override { return "voltage-controlled current source"; }
+    Vccs(std::string name, SourceLoc loc, Unknown a, Unknown b, Unknown c, Unknown d, double gm,
+         const char* kind = "voltage-controlled current source")
+        : Element(std::move(name), loc), a_(a), b_(b), c_(c), d_(d), gm_(gm), kind_(kind) {}
+    const char* kind() const override { return kind_; }
     void stamp(Stamper& s) const override {
         s.add_g(a_, c_, gm_);
         s.add_g(a_, d_, -gm_);
@@ -58,6 +59,7 @@ public:
 private:
     Unknown a_, b_, c_, d_;
     double gm_;
+    const char* kind_;
 };
 
 // F and H are controlled by the branch current of a named element, found
@@ -205,6 +207,11 @@ std::unique_ptr<Element> build_ccvs(CardReader& reader) {
     Unknown k = reader.context().circuit().add_branch("i(" + name + ")");
     return std::make_unique<Ccvs>(std::move(name), reader.loc(), t->a, t->b, std::move(t->controller),
                                   t->controller_loc, t->gain, k);
+}
+
+std::unique_ptr<Element> make_vccs(std::string name, SourceLoc loc, Unknown a, Unknown b, Unknown c, Unknown d,
+                                   double gm, const char* kind) {
+    return std::make_unique<Vccs>(std::move(name), loc, a, b, c, d, gm, kind);
 }
 
 }  // namespace gravelsim::elements

@@ -11,6 +11,8 @@
 // sensed signal is a true delay y(t) = u(t - delay) of any state: the
 // integrator keeps its accepted history (SignalHistory), steps no longer
 // than the delay, and before t = delay the initial value is held.
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "builders.hpp"
@@ -316,7 +318,10 @@ std::unique_ptr<Element> build_delayed(CardReader& reader, DelayedSource::Output
     const netlist::Value* sense_text = reader.option_text("sense");
     auto delay = reader.option_si("delay", "s");
     auto gain = reader.option_si("gain", "");
-    bool clean = reader.finish({"sense", "delay", "gain"});
+    std::optional<double> lag;
+    if (output == DelayedSource::Output::current) lag = reader.option_si("lag", "s");
+    bool clean = output == DelayedSource::Output::current ? reader.finish({"sense", "delay", "gain", "lag"})
+                                                          : reader.finish({"sense", "delay", "gain"});
     if (sense_text == nullptr) {
         reader.error(reader.loc(), fmt::format("{}: missing sense= (what the sensor measures, e.g. sense=i(ks))",
                                                reader.name()));
@@ -327,6 +332,11 @@ std::unique_ptr<Element> build_delayed(CardReader& reader, DelayedSource::Output
         reader.error(reader.loc(), fmt::format("{}: delay must not be negative, got {}", reader.name(), *delay));
         return nullptr;
     }
+    if (lag && !(*lag > 0 && std::isfinite(*lag))) {
+        reader.error(reader.find_option("lag")->value.loc,
+                     fmt::format("{}: the actuator's lag must be positive, got {}", reader.name(), *lag));
+        return nullptr;
+    }
     expr::NodePtr tree = expr::parse(sense_text->text, sense_text->loc, reader.context().diags());
     if (!tree) return nullptr;
     std::vector<SenseTerm> terms;
@@ -335,8 +345,20 @@ std::unique_ptr<Element> build_delayed(CardReader& reader, DelayedSource::Output
     std::string name = reader.context().qualified(reader.name());
     Unknown branch = ground;
     if (output == DelayedSource::Output::voltage) branch = reader.context().circuit().add_branch("i(" + name + ")");
-    return std::make_unique<DelayedSource>(std::move(name), reader.loc(), output, *a, *b, branch, std::move(terms),
-                                           delay.value_or(0.0), gain.value_or(1.0));
+    if (!lag) {
+        return std::make_unique<DelayedSource>(std::move(name), reader.loc(), output, *a, *b, branch, std::move(terms),
+                                               delay.value_or(0.0), gain.value_or(1.0));
+    }
+    // A first-order actuator: the delayed command drives lag * F' + F = command
+    // (a node charged through 1 ohm onto lag farad), and the force that node
+    // holds pushes `on`. The element named on the card is that force.
+    Circuit& circuit = reader.context().circuit();
+    const Unknown held = circuit.node(name + "#lag");
+    circuit.add_element(std::make_unique<DelayedSource>(name + "#command", reader.loc(), output, held, ground, branch,
+                                                        std::move(terms), delay.value_or(0.0), gain.value_or(1.0)));
+    circuit.add_element(make_capacitor(name + "#lag", reader.loc(), held, ground, *lag, std::nullopt, "actuator lag"));
+    circuit.add_element(make_conductance(name + "#unit", reader.loc(), held, ground, 1.0, "actuator lag"));
+    return make_vccs(std::move(name), reader.loc(), *b, *a, held, ground, 1.0, "actuator");
 }
 
 }  // namespace
