@@ -38,8 +38,8 @@ private:
 
 // Reads curve=(x1,y1 x2,y2 ...) or curve=FILE (pairs "x,y" one per line, a
 // header line allowed, relative to the netlist) and interp=linear|pchip from
-// the card; reports every problem at its place. `what` names the abscissa
-// and ordinate in messages ("deflection", "force").
+// the card; reports every problem at its place. `abscissa` names the
+// curve's argument in messages ("deflection", "velocity").
 std::optional<Curve> read_curve(CardReader& reader, const char* abscissa);
 
 }  // namespace gravelsim::elements
