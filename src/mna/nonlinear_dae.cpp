@@ -150,8 +150,6 @@ void NonlinearDae::load(double t, std::span<const double> x, std::span<const dou
         for (std::size_t i : unbatched_) {
             at.modes = modes_of(i);
             LoadOutput out(f_);
-            if (has_charges_ && !operating_point)
-                out.ask_charges({charge_jacobian_.data() + first_charge_[i], first_charge_[i + 1] - first_charge_[i]});
             loads_[i]->load(at, out);
         }
         if (std::all_of(f_.begin(), f_.end(), [](double v) { return std::isfinite(v); })) return;
