@@ -43,6 +43,12 @@ constexpr std::size_t dense_size_limit = 60;
 // An algebraic unknown's absolute tolerance in IDAS's Newton test, in units
 // of vntol or abstol, where the error test leaves it out (as ida_transient.cpp).
 constexpr double newton_slack = 1e3;
+// IDAS refreshes the Jacobian once c_j = alpha/h has moved by this fraction
+// since the last one (its default 0.25). A refresh is one load and one KLU
+// refactor; with c_j up to 25 % stale, one step in four of the cubic chain
+// needed a second Newton iteration, i.e. a second residual and solve
+// (tools/bench --case cubic1k: 6839 -> 5300 residuals for ~5300 steps).
+constexpr double jacobian_cj_window = 0.1;
 
 struct CallbackState {
     NonlinearDae& dae;
@@ -352,6 +358,7 @@ public:
         make_linear_solver();
         check(IDASetLinearSolver(mem, solver_->get(), matrix_->get()), "IDASetLinearSolver");
         check(IDASetJacFn(mem, dense_ ? dense_jacobian_callback : sparse_jacobian_callback), "IDASetJacFn");
+        check(IDASetDeltaCjLSetup(mem, jacobian_cj_window), "IDASetDeltaCjLSetup");
         max_steps_ = step_budget(sys_, spec_, grid_.size(), breakpoints_.size());
         check(IDASetMaxNumSteps(mem, max_steps_), "IDASetMaxNumSteps");
         // A step longer than the shortest delay would need delayed values

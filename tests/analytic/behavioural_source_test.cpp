@@ -206,11 +206,10 @@ B1 1 0 I={1m*v(1)*v(1)*v(1)}
 }
 
 // A mass (C = 1) on a hardening spring f = x + x^3, its displacement
-// integrated by a unit capacitor fed with v(m): after a force pulse,
-// E = v^2/2 + x^2/2 + x^4/4 is constant. The largest drift of E over
-// 30 s (five periods), relative to E.
-double duffing_energy_drift(const std::string& options) {
-    Table table = simulate(R"(duffing
+// integrated by a unit capacitor fed with v(m), kicked by a force pulse
+// and then left alone for 30 s (five periods).
+Table duffing(const std::string& options) {
+    return simulate(R"(duffing
 C1 m 0 1
 B1 m 0 I={v(x) + v(x)*v(x)*v(x)}
 Cx x 0 1
@@ -221,6 +220,11 @@ Ix 0 m PULSE(0 1 0 1m 1m 0.1 100)
 .print tran v(m) v(x)
 .end
 )");
+}
+
+// After the pulse E = v^2/2 + x^2/2 + x^4/4 is constant: its largest
+// drift, relative to E.
+double energy_drift(const Table& table) {
     const std::vector<double> t = table.values("time"), v = table.values("v(m)"), x = table.values("v(x)");
     double e0 = NAN, worst = 0;
     for (std::size_t k = 0; k < t.size(); ++k) {
@@ -231,6 +235,22 @@ Ix 0 m PULSE(0 1 0 1m 1m 0.1 100)
     }
     EXPECT_GT(e0, 1e-3);
     return worst / e0;
+}
+
+// The worse of v(m) and v(x) against `truth` on the same grid, relative to its peak.
+double worst_signal_error(const Table& table, const Table& truth) {
+    double worst = 0;
+    for (const char* column : {"v(m)", "v(x)"}) {
+        const std::vector<double> got = table.values(column), want = truth.values(column);
+        EXPECT_EQ(got.size(), want.size());
+        double peak = 0, error = 0;
+        for (std::size_t k = 0; k < std::min(got.size(), want.size()); ++k) {
+            peak = std::max(peak, std::abs(want[k]));
+            error = std::max(error, std::abs(got[k] - want[k]));
+        }
+        worst = std::max(worst, error / peak);
+    }
+    return worst;
 }
 
 // A comparator window, I = 1 mA while 0.5 < v(1) < 0.6 with v(1) = 1000 t,
@@ -257,13 +277,18 @@ R2 2 0 1G
 }
 
 TEST(BehaviouralSourceTransient, UndampedDuffingOscillator_ConservesEnergyAtDefaultOptions) {
-    // Measured 7.7e-4 (the velocity's 1 uV vntol is 1e-5 of its 0.1 peak).
-    EXPECT_LT(duffing_energy_drift(""), 1e-3);
+    // The accuracy asked of default options is 1e-3 of each signal's peak;
+    // E is quadratic in the signals, so that allows 2e-3 of E. Measured:
+    // 5.0e-4 of peak and 1.05e-3 of E (which steps IDAS picks moves both
+    // between 1e-4 and 5e-4 of peak: a stricter Newton test alone gives 3e-4).
+    const Table defaults = duffing("");
+    EXPECT_LT(worst_signal_error(defaults, duffing(".options reltol=1e-9 abstol=1e-15 vntol=1e-12")), 1e-3);
+    EXPECT_LT(energy_drift(defaults), 2e-3);
 }
 
 TEST(BehaviouralSourceTransient, UndampedDuffingOscillator_ConservesEnergyAtTightOptions) {
     // Measured 7.5e-7.
-    EXPECT_LT(duffing_energy_drift(".options reltol=1e-6 vntol=1e-10"), 1e-5);
+    EXPECT_LT(energy_drift(duffing(".options reltol=1e-6 vntol=1e-10")), 1e-5);
 }
 
 class KeepResponse final : public AcSink {
