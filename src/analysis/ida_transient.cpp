@@ -11,7 +11,6 @@
 #include <fmt/format.h>
 #include <idas/idas.h>
 #include <sunlinsol/sunlinsol_dense.h>
-#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
@@ -20,6 +19,7 @@
 #include "gravelsim/analysis/signal_history.hpp"
 #include "gravelsim/analysis/simulation_error.hpp"
 #include "gravelsim/analysis/stop_request.hpp"
+#include "gravelsim/sundials/guarded_klu.hpp"
 #include "gravelsim/sundials/handles.hpp"
 #include "source_terms.hpp"
 #include "transient_runs.hpp"
@@ -234,7 +234,7 @@ LinearSolverSetup make_linear_solver(const LinearDae& dae, SolverChoice choice, 
     setup.matrix = std::make_unique<sundials::Matrix>(SUNSparseMatrix(n, n, nnz, CSC_MAT, ctx.get()));
     state.sparse_starts.assign(dae.column_starts().begin(), dae.column_starts().end());
     state.sparse_rows.assign(dae.row_indices().begin(), dae.row_indices().end());
-    setup.solver = std::make_unique<sundials::LinearSolver>(SUNLinSol_KLU(y.get(), setup.matrix->get(), ctx.get()));
+    setup.solver = sundials::make_guarded_klu(y.get(), setup.matrix->get(), ctx.get());
     setup.name = "klu";
     return setup;
 }
@@ -368,6 +368,7 @@ public:
             }
         }
         accumulate_stats();
+        if (linear.name == "klu") note_repivots(sundials::klu_guard_stats(linear.solver->get()), stats_);
         if (jump_count_ > 1)
             stats_.warnings.push_back(fmt::format("the sources forced state jumps at {} instants in all (see above)",
                                                   jump_count_));

@@ -17,7 +17,6 @@
 #include <fmt/format.h>
 #include <idas/idas.h>
 #include <sunlinsol/sunlinsol_dense.h>
-#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
@@ -25,6 +24,7 @@
 #include "gravelsim/analysis/stop_request.hpp"
 #include "gravelsim/mna/nonlinear_dae.hpp"
 #include "gravelsim/analysis/signal_history.hpp"
+#include "gravelsim/sundials/guarded_klu.hpp"
 #include "gravelsim/sundials/handles.hpp"
 #include "gravelsim/sundials/serial_kernels.hpp"
 #include "newton_operating_point.hpp"
@@ -431,13 +431,8 @@ public:
                     check(IDAGetQuad(mem, &tq, q_.get()), "IDAGetQuad");
                     check(IDAQuadReInit(mem, q_.get()), "IDAQuadReInit");
                 }
-                if (!dense_) {
-                    // A fresh numeric factorisation after the restart: KLU's refactor reuses old pivots.
-                    check(SUNLinSol_KLUReInit(solver_->get(), matrix_->get(),
-                                              static_cast<sunindextype>(std::max<std::size_t>(dae_.nonzeros(), 1)),
-                                              SUNKLU_REINIT_PARTIAL),
-                          "SUNLinSol_KLUReInit");
-                }
+                // Fresh pivots after the restart: KLU's refactor reuses old ones.
+                if (!dense_) sundials::klu_repivot_next(solver_->get(), matrix_->get());
                 // The sources' slopes from after the corner (ida_transient.cpp: rounding
                 // can put the corner itself inside the piece before it).
                 make_consistent(reached, right_of_corner(reached, next_stop(next_break)));
@@ -445,6 +440,7 @@ public:
             }
         }
         accumulate_stats();
+        if (!dense_) note_repivots(sundials::klu_guard_stats(solver_->get()), stats_);
         if (stats_events_ > 0)
             stats_.notes.push_back(fmt::format("{} switching event{} located, the integrator restarted at each", stats_events_,
                                                stats_events_ == 1 ? "" : "s"));
@@ -528,12 +524,7 @@ private:
         }
         // The states' rates change with the network (a capacitor the switch
         // now charges): IDACalcIC solves them with the algebraic unknowns.
-        if (!dense_) {
-            check(SUNLinSol_KLUReInit(solver_->get(), matrix_->get(),
-                                      static_cast<sunindextype>(std::max<std::size_t>(dae_.nonzeros(), 1)),
-                                      SUNKLU_REINIT_PARTIAL),
-                  "SUNLinSol_KLUReInit");
-        }
+        if (!dense_) sundials::klu_repivot_next(solver_->get(), matrix_->get());
         if (suppress_algebraic_ && !algebraic_.project(t, y_.data(), yp_.data()))
             throw SimulationError(fmt::format("transient analysis failed at t = {:.9g} s: no consistent state after "
                                               "the switching there",
@@ -567,7 +558,7 @@ private:
         matrix_ = std::make_unique<sundials::Matrix>(SUNSparseMatrix(n, n, nnz, CSC_MAT, ctx_.get()));
         state_.sparse_starts.assign(dae_.column_starts().begin(), dae_.column_starts().end());
         state_.sparse_rows.assign(dae_.row_indices().begin(), dae_.row_indices().end());
-        solver_ = std::make_unique<sundials::LinearSolver>(SUNLinSol_KLU(y_.get(), matrix_->get(), ctx_.get()));
+        solver_ = sundials::make_guarded_klu(y_.get(), matrix_->get(), ctx_.get());
         stats_.linear_solver = "klu";
     }
 

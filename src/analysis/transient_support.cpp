@@ -98,4 +98,12 @@ std::string jump_warning(const Circuit& circuit, double t, const std::vector<int
                        t, names);
 }
 
+void note_repivots(const sundials::KluGuardStats& klu, TransientStats& stats) {
+    if (klu.repivots == 0) return;
+    stats.notes.push_back(fmt::format("KLU pivoted afresh {} time{} where a refactor's pivot growth was {:g}x worse than "
+                                      "a fresh factorisation's ({} refactors kept)",
+                                      klu.repivots, klu.repivots == 1 ? "" : "s", 1.0 / sundials::klu_repivot_growth_ratio,
+                                      klu.refactors - klu.repivots));
+}
+
 }  // namespace gravelsim

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gravelsim/analysis/transient.hpp"
+#include "gravelsim/sundials/guarded_klu.hpp"
 #include "transient_form.hpp"
 
 namespace gravelsim {
@@ -83,5 +84,8 @@ private:
 
 // The user-facing line for states a restart made jump (rows of C x).
 std::string jump_warning(const Circuit& circuit, double t, const std::vector<int>& rows);
+
+// For --stats: how often the pivot-growth guard made KLU pivot afresh.
+void note_repivots(const sundials::KluGuardStats& klu, TransientStats& stats);
 
 }  // namespace gravelsim
