@@ -29,7 +29,7 @@ struct Outcome {
 
 class NewtonSolver {
 public:
-    NewtonSolver(const MnaSystem& system, NonlinearDae* shared)
+    NewtonSolver(const MnaSystem& system, NonlinearDae* shared, const std::vector<NodeInitialCondition>& held)
         : system_(system), owned_(shared == nullptr ? std::make_unique<NonlinearDae>(system) : nullptr),
           dae_(shared != nullptr ? *shared : *owned_), options_(system.circuit().analysis.options) {
         const std::size_t n = dae_.size();
@@ -48,6 +48,8 @@ public:
         values_.assign(dae_.nonzeros(), 0.0);
         nodes_.resize(n);
         for (std::size_t i = 0; i < n; ++i) nodes_[i] = system.circuit().is_node(static_cast<Unknown>(i));
+        held_.assign(n, std::nullopt);
+        for (const auto& ic : held) held_[static_cast<std::size_t>(ic.node)] = ic.value;
     }
 
     // Newton on F(x) + g_shunt x_nodes = scale B(t), from x.
@@ -169,7 +171,11 @@ private:
             return false;
         }
         for (std::size_t i = 0; i < r.size(); ++i) {
-            if (nodes_[i]) r[i] += g_shunt * x[i];
+            if (held_[i]) {
+                r[i] = x[i] - scale * *held_[i];
+            } else if (nodes_[i]) {
+                r[i] += g_shunt * x[i];
+            }
         }
         return true;
     }
@@ -190,7 +196,12 @@ private:
                     v = values_[static_cast<std::size_t>(s)];
                     ++s;
                 }
-                if (inner[k] == static_cast<int>(j) && nodes_[j]) v += g_shunt;
+                const auto row = static_cast<std::size_t>(inner[k]);
+                if (held_[row]) {
+                    v = row == j ? 1.0 : 0.0;
+                } else if (row == j && nodes_[j]) {
+                    v += g_shunt;
+                }
                 out[k] = v;
             }
         }
@@ -204,6 +215,11 @@ private:
     Eigen::SparseLU<Eigen::SparseMatrix<double>> lu_;
     std::vector<double> values_;
     std::vector<bool> nodes_;
+    // A .ic hold replaces its node's KCL row by v = value (scaled with the
+    // sources while they are stepped, as ngspice's CKTsrcFact scales it): the
+    // limit of ngspice's 1e10 S Norton hold, whose current is whatever that
+    // row's residual leaves.
+    std::vector<std::optional<double>> held_;
 
 public:
     std::string last_failure_;
@@ -320,12 +336,13 @@ constexpr int max_mode_passes = 20;
 }  // namespace
 
 std::vector<double> solve_newton_operating_point(const MnaSystem& system, double t, std::vector<double> guess,
-                                                 NonlinearDae* dae) try {
-    NewtonSolver solver(system, dae);
+                                                 NonlinearDae* dae, const std::vector<NodeInitialCondition>& held) try {
+    NewtonSolver solver(system, dae, held);
     if (guess.empty()) {
         guess.assign(solver.size(), 0.0);
         solver.dae().initial_guess(guess);
     }
+    for (const auto& ic : held) guess[static_cast<std::size_t>(ic.node)] = ic.value;
     std::vector<double> x = solve_once(solver, t, std::move(guess));
     for (int pass = 0; pass < max_mode_passes; ++pass) {
         if (!solver.dae().settle_modes(t, x)) return x;

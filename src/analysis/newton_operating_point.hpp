@@ -18,8 +18,10 @@ namespace gravelsim {
 // Elements with discrete modes (switches) are settled: after each solution
 // their law sets the modes at it, and the network is solved again until no
 // mode changes. With `dae`, its modes are used and left as settled (the
-// transient starts from them).
+// transient starts from them). `held`: the .ic nodes, each fixed at its
+// value (its KCL row replaced by the hold's equation).
 std::vector<double> solve_newton_operating_point(const MnaSystem& system, double t, std::vector<double> guess,
-                                                 NonlinearDae* dae = nullptr);
+                                                 NonlinearDae* dae = nullptr,
+                                                 const std::vector<NodeInitialCondition>& held = {});
 
 }  // namespace gravelsim

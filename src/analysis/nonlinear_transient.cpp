@@ -325,7 +325,7 @@ public:
         if (tran_.uic) states_from_charges(start);
         if (!dae_.modes().empty() && !tran_.uic) {
             // The switches' states at the operating point, settled on this run's own equations.
-            const std::vector<double> x0 = solve_newton_operating_point(sys_, 0.0, start.x, &dae_);
+            const std::vector<double> x0 = solve_newton_operating_point(sys_, 0.0, start.x, &dae_, spec_.initial_conditions);
             std::copy(x0.begin(), x0.end(), y_.data().begin());
         }
         std::fill(yp_.data().begin(), yp_.data().end(), 0.0);
@@ -382,18 +382,29 @@ public:
         }
         std::size_t next_break = 0;
         set_stop(0.0, next_break);
-        if (tran_.uic) {
+        // The row at t = 0 is the operating point, holds and all (as ngspice
+        // prints it); the integration starts from the released state.
+        const bool held = !tran_.uic && !spec_.initial_conditions.empty();
+        const std::vector<double> held_point = held ? std::vector<double>(y_.data().begin(), y_.data().end())
+                                                    : std::vector<double>{};
+        const std::vector<double> at_rest(held ? n_ : 0, 0.0);
+        // Under UIC, and where .ic holds are released at t = 0 (a held node
+        // without a capacitor follows the network from then on, as in ngspice).
+        if (tran_.uic || !spec_.initial_conditions.empty()) {
             // The states as given; the algebraic unknowns and every rate from them.
-            const int flag = IDACalcIC(mem, IDA_YA_YDP_INIT,
-                                       std::min(1e-3 * tran_.tstep, 0.5 * next_stop(next_break)));
-            if (flag < 0) fail(flag, "IDACalcIC");
-            check(IDAGetConsistentIC(mem, y_.get(), yp_.get()), "IDAGetConsistentIC");
+            calculate_initial_rates(std::min(1e-3 * tran_.tstep, 0.5 * next_stop(next_break)));
             if (!dae_.modes().empty()) dae_.settle_modes(0.0, y_.data());
         }
         make_consistent(0.0, 0.0);
         set_stop(0.0, next_break);
         throw_if_stopped(stop, 0.0);
-        while (next_row_ < grid_.size() && grid_[next_row_] <= 0.0) emit(sink, 0.0, y_.data(), yp_.data(), 0.0);
+        while (next_row_ < grid_.size() && grid_[next_row_] <= 0.0) {
+            if (held) {
+                emit(sink, 0.0, held_point, at_rest, 0.0);
+            } else {
+                emit(sink, 0.0, y_.data(), yp_.data(), 0.0);
+            }
+        }
 
         long steps_taken = 0;
         while (next_row_ < grid_.size()) {
@@ -538,6 +549,27 @@ private:
         record_history(t);
         if (quadratures_ > 0) check(IDAQuadReInit(ida_.get(), q_.get()), "IDAQuadReInit");
         set_stop(t, next_break);
+    }
+
+    // IDACalcIC measures its Newton corrections of the rates times the
+    // horizon it is given, in the unknowns' tolerances. Rates of 1e25 V/s
+    // (a diode started at 2 V: 3e19 A into 1 uF) leave the residual's
+    // rounding there far above them at any usual horizon, so a failure is
+    // retried with the horizon shortened, from the same start.
+    void calculate_initial_rates(double horizon) {
+        const std::vector<double> y0(y_.data().begin(), y_.data().end());
+        const std::vector<double> yp0(yp_.data().begin(), yp_.data().end());
+        const double shortest = 1e-12 * horizon;
+        int flag = IDACalcIC(ida_.get(), IDA_YA_YDP_INIT, horizon);
+        while (flag == IDA_CONV_FAIL && horizon > shortest) {
+            horizon *= 1e-3;
+            std::copy(y0.begin(), y0.end(), y_.data().begin());
+            std::copy(yp0.begin(), yp0.end(), yp_.data().begin());
+            check(IDAReInit(ida_.get(), 0.0, y_.get(), yp_.get()), "IDAReInit");
+            flag = IDACalcIC(ida_.get(), IDA_YA_YDP_INIT, horizon);
+        }
+        if (flag < 0) fail(flag, "IDACalcIC");
+        check(IDAGetConsistentIC(ida_.get(), y_.get(), yp_.get()), "IDAGetConsistentIC");
     }
 
     double next_stop(std::size_t next_break) const {

@@ -207,12 +207,19 @@ std::vector<double> solve_operating_point(const MnaSystem& system, const std::ve
 HeldOperatingPoint solve_held_operating_point(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
                                               double t) {
     if (system.is_nonlinear()) {
-        if (!held.empty()) {
-            throw SimulationError(
-                ".ic holds in a network with nonlinear elements (B sources) are not supported yet; use '.tran ... "
-                "uic' with IC= on the capacitors and inductors instead");
+        if (held.empty()) return {solve_newton_operating_point(system, t, {}), false, {}};
+        try {
+            return {solve_newton_operating_point(system, t, {}, nullptr, held), false, {}};
+        } catch (const SimulationError& e) {
+            std::vector<std::string> holds;
+            for (const auto& ic : held)
+                holds.push_back(fmt::format("{}={:g}", system.circuit().unknown_name(ic.node), ic.value));
+            throw SimulationError(fmt::format(
+                "{} (with the .ic holds {}; in a network with nonlinear elements a hold on a node that a voltage "
+                "source or another hold already fixes is refused rather than met halfway as on the linear path: "
+                "remove the conflicting value, or use '.tran ... uic')",
+                e.what(), joined_list(holds)));
         }
-        return {solve_newton_operating_point(system, t, {}), false, {}};
     }
     OperatingPointSolve hard = solve_with_holds(system, held, t, 0.0);
     if (hard.ok) return {std::move(hard.x), false, {}};
