@@ -61,5 +61,8 @@ std::unique_ptr<Element> make_voltage_source(std::string name, SourceLoc loc, Un
 std::unique_ptr<Element> make_weighted_mass(std::string name, SourceLoc loc, Unknown node, double m, double g);
 std::unique_ptr<Element> make_current_source(std::string name, SourceLoc loc, Unknown a, Unknown b, SourceSpec spec,
                                              const char* kind);
+// An actuator's limited force: v(control) clipped to [-limit, limit], pushing `on` (saturated_force.cpp).
+std::unique_ptr<Element> make_saturated_force(std::string name, SourceLoc loc, Unknown on, Unknown against,
+                                              Unknown control, double limit);
 
 }  // namespace gravelsim::elements

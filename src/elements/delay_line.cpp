@@ -318,9 +318,12 @@ std::unique_ptr<Element> build_delayed(CardReader& reader, DelayedSource::Output
     const netlist::Value* sense_text = reader.option_text("sense");
     auto delay = reader.option_si("delay", "s");
     auto gain = reader.option_si("gain", "");
-    std::optional<double> lag;
-    if (output == DelayedSource::Output::current) lag = reader.option_si("lag", "s");
-    bool clean = output == DelayedSource::Output::current ? reader.finish({"sense", "delay", "gain", "lag"})
+    std::optional<double> lag, limit;
+    if (output == DelayedSource::Output::current) {
+        lag = reader.option_si("lag", "s");
+        limit = reader.option_si("limit", "N");
+    }
+    bool clean = output == DelayedSource::Output::current ? reader.finish({"sense", "delay", "gain", "lag", "limit"})
                                                           : reader.finish({"sense", "delay", "gain"});
     if (sense_text == nullptr) {
         reader.error(reader.loc(), fmt::format("{}: missing sense= (what the sensor measures, e.g. sense=i(ks))",
@@ -337,6 +340,11 @@ std::unique_ptr<Element> build_delayed(CardReader& reader, DelayedSource::Output
                      fmt::format("{}: the actuator's lag must be positive, got {}", reader.name(), *lag));
         return nullptr;
     }
+    if (limit && !(*limit > 0 && std::isfinite(*limit))) {
+        reader.error(reader.find_option("limit")->value.loc,
+                     fmt::format("{}: the actuator's force limit must be positive, got {}", reader.name(), *limit));
+        return nullptr;
+    }
     expr::NodePtr tree = expr::parse(sense_text->text, sense_text->loc, reader.context().diags());
     if (!tree) return nullptr;
     std::vector<SenseTerm> terms;
@@ -345,20 +353,23 @@ std::unique_ptr<Element> build_delayed(CardReader& reader, DelayedSource::Output
     std::string name = reader.context().qualified(reader.name());
     Unknown branch = ground;
     if (output == DelayedSource::Output::voltage) branch = reader.context().circuit().add_branch("i(" + name + ")");
-    if (!lag) {
+    if (!lag && !limit) {
         return std::make_unique<DelayedSource>(std::move(name), reader.loc(), output, *a, *b, branch, std::move(terms),
                                                delay.value_or(0.0), gain.value_or(1.0));
     }
-    // A first-order actuator: the delayed command drives lag * F' + F = command
-    // (a node charged through 1 ohm onto lag farad), and the force that node
-    // holds pushes `on`. The element named on the card is that force.
+    // The delayed command drives a demand node through 1 ohm: v = command,
+    // or with a lag (lag farad on that node) lag * F' + F = command. The force
+    // that node holds, clipped to the limit if there is one, pushes `on`; the
+    // element named on the card is that force.
     Circuit& circuit = reader.context().circuit();
-    const Unknown held = circuit.node(name + "#lag");
-    circuit.add_element(std::make_unique<DelayedSource>(name + "#command", reader.loc(), output, held, ground, branch,
+    const Unknown demand = circuit.node(name + (lag ? "#lag" : "#demand"));
+    circuit.add_element(std::make_unique<DelayedSource>(name + "#command", reader.loc(), output, demand, ground, branch,
                                                         std::move(terms), delay.value_or(0.0), gain.value_or(1.0)));
-    circuit.add_element(make_capacitor(name + "#lag", reader.loc(), held, ground, *lag, std::nullopt, "actuator lag"));
-    circuit.add_element(make_conductance(name + "#unit", reader.loc(), held, ground, 1.0, "actuator lag"));
-    return make_vccs(std::move(name), reader.loc(), *b, *a, held, ground, 1.0, "actuator");
+    if (lag)
+        circuit.add_element(make_capacitor(name + "#lag", reader.loc(), demand, ground, *lag, std::nullopt, "actuator lag"));
+    circuit.add_element(make_conductance(name + "#unit", reader.loc(), demand, ground, 1.0, "actuator demand"));
+    if (limit) return make_saturated_force(std::move(name), reader.loc(), *a, *b, demand, *limit);
+    return make_vccs(std::move(name), reader.loc(), *b, *a, demand, ground, 1.0, "actuator");
 }
 
 }  // namespace
