@@ -14,9 +14,10 @@ public:
     ProbeFactory(Circuit& circuit, Diagnostics& diags) : circuit_(circuit), diags_(diags) {}
 
     static bool is_probe_name(std::string_view lower) {
-        return lower == "v" || lower == "i" || lower == "x" || lower == "a" || lower == "p" || lower == "e";
+        return lower == "v" || lower == "i" || lower == "x" || lower == "a" || lower == "p" || lower == "e" ||
+               lower == "contact" || lower == "airtime";
     }
-    static std::vector<std::string> probe_names() { return {"v", "i", "x", "a", "p", "e"}; }
+    static std::vector<std::string> probe_names() { return {"v", "i", "x", "a", "p", "e", "contact", "airtime"}; }
 
     // `args` are node or element names as written.
     ProbePtr make(const std::string& function, SourceLoc loc, const std::vector<std::pair<std::string, SourceLoc>>& args) {
@@ -44,6 +45,7 @@ public:
                                                      did_you_mean(name, circuit_.element_names())));
             return nullptr;
         }
+        if (function == "contact" || function == "airtime") return contact_probe(function, args[0], *e);
         if (!e->has_through_current()) {
             diags_.error(args[0].second, fmt::format("{} '{}' carries no single through force; probe its nodes "
                                                      "instead (v(), x(), a())",
@@ -64,6 +66,24 @@ private:
                                                      did_you_mean(name, circuit_.node_names())));
         }
         return node;
+    }
+
+    // contact(NAME): 1 while a tyre or stop is closed (compression delta > 0),
+    // else 0; airtime(NAME): the seconds it has been open since t = 0,
+    // integrated by IDAS between the located touch-downs and lift-offs.
+    ProbePtr contact_probe(const std::string& function, const std::pair<std::string, SourceLoc>& written,
+                           const Element& e) {
+        const std::string label = "delta(" + e.name() + ")";
+        std::optional<Unknown> delta;
+        for (std::size_t u = 0; u < circuit_.unknown_count(); ++u)
+            if (circuit_.unknown_name(static_cast<Unknown>(u)) == label) delta = static_cast<Unknown>(u);
+        if (!delta) {
+            diags_.error(written.second, fmt::format("{}() reads a tyre or a stop; '{}' is a {}", function, e.name(),
+                                                     e.kind()));
+            return nullptr;
+        }
+        if (function == "contact") return std::make_unique<ContactProbe>(*delta, false);
+        return integral_of(std::make_unique<ContactProbe>(*delta, true));
     }
 
     ProbePtr integral_of(ProbePtr integrand) {
@@ -121,7 +141,7 @@ void Elaborator::read_print(const netlist::DotCard& card) {
         if (item.kind == netlist::Item::Kind::call) {
             std::string function = to_lower(item.name);
             if (!ProbeFactory::is_probe_name(function)) {
-                diags_.error(item.name_loc, fmt::format("unknown probe '{}()'{}; probes are v() i() x() a() p() e()",
+                diags_.error(item.name_loc, fmt::format("unknown probe '{}()'{}; probes are v() i() x() a() p() e() contact() airtime()",
                                                         item.name, did_you_mean(function, ProbeFactory::probe_names())));
                 continue;
             }
@@ -236,7 +256,7 @@ ProbePtr Elaborator::read_tran_signal(const std::string& function, SourceLoc nam
                                       const std::vector<netlist::Value>& args) {
     std::string lower = to_lower(function);
     if (!ProbeFactory::is_probe_name(lower)) {
-        diags_.error(name_loc, fmt::format("unknown probe '{}()'{}; probes are v() i() x() a() p() e()", function,
+        diags_.error(name_loc, fmt::format("unknown probe '{}()'{}; probes are v() i() x() a() p() e() contact() airtime()", function,
                                            did_you_mean(lower, ProbeFactory::probe_names())));
         return nullptr;
     }

@@ -81,6 +81,35 @@ TEST(Contact, LinearStop_MatchesThePiecewiseClosedForm) {
     EXPECT_LT(worst, 1e-4 * peak) << "closed form: contact at " << exact.t1 << " s for " << exact.tc << " s";
 }
 
+// contact(S) is 1 exactly while the closed form has the stop closed, and
+// airtime(S), the seconds the stop has been open, is t up to t1, t1 during
+// the contact and t - tc after it.
+TEST(Contact, ContactAndAirtimeProbes_FollowTheClosedFormContact) {
+    const LinearDrop exact;
+    std::string netlist = drop_netlist("k=8000");
+    netlist.replace(netlist.find(".print tran v(top) i(s)"), 23, ".print tran contact(s) airtime(s)");
+    const Table out = simulate(netlist);
+    const auto time = out.values("time");
+    const auto contact = out.values("contact(s)");
+    const auto airtime = out.values("airtime(s)");
+    double worst = 0.0;
+    long closed = 0;
+    for (std::size_t r = 0; r < time.size(); ++r) {
+        const double t = time[r];
+        if (t > 2 * exact.t1 + exact.tc) break;
+        const bool inside = t > exact.t1 + 1e-6 && t < exact.t1 + exact.tc - 1e-6;
+        const bool outside = t < exact.t1 - 1e-6 || t > exact.t1 + exact.tc + 1e-6;
+        if (inside) EXPECT_EQ(contact[r], 1.0) << "t = " << t;
+        if (outside) EXPECT_EQ(contact[r], 0.0) << "t = " << t;
+        closed += inside ? 1 : 0;
+        const double open = t < exact.t1 ? t : (t < exact.t1 + exact.tc ? exact.t1 : t - exact.tc);
+        worst = std::max(worst, std::abs(airtime[r] - open));
+    }
+    EXPECT_GT(closed, 10);
+    std::printf("[ contact ] airtime: %.3g s off the closed form (contact %.6g s)\n", worst, exact.tc);
+    EXPECT_LT(worst, 1e-5 * exact.tc);
+}
+
 // The same drop onto a damped progressive stop, integrated independently:
 // classical Runge-Kutta on (x, v) with the ElastoGap law written out again.
 struct DampedDrop {

@@ -68,6 +68,20 @@ private:
     const Element& element_;
 };
 
+// contact(NAME) of a tyre or stop: 1 while its compression delta is
+// positive, else 0 (with `open`, the reverse: the integrand of airtime()).
+class ContactProbe final : public Probe {
+public:
+    ContactProbe(Unknown delta, bool open) : delta_(delta), open_(open) {}
+    double value(const SolutionView& s, const SourceContext&) const override {
+        return (s.value(delta_) > 0) != open_ ? 1.0 : 0.0;
+    }
+
+private:
+    Unknown delta_;
+    bool open_;
+};
+
 // The running integral of a Circuit integrand, integrated by IDAS itself
 // (a quadrature with its own error control): x(node) = ∫v dt, e(element) = ∫p dt.
 class IntegralProbe final : public Probe {
