@@ -18,11 +18,16 @@ namespace {
 
 // What one probe slot of the expression reads.
 struct Slot {
-    enum class Kind { voltage, branch_current, time };
+    // linear: i() of an element without a branch unknown whose current is
+    // a linear signal (a damper, a G source, a current or force source).
+    enum class Kind { voltage, branch_current, time, displacement, linear };
     Kind kind = Kind::voltage;
-    Unknown a = ground, b = ground;  // voltage: v(a) - v(b); branch_current: a, once resolved
-    std::string element;             // branch_current: the flattened element name
+    // voltage: v(a) - v(b); displacement: X_a - X_b, the displacement
+    // unknowns of x(); branch_current: a, once resolved
+    Unknown a = ground, b = ground;
+    std::string element;  // branch_current: the flattened element name
     SourceLoc loc;
+    LinearSignal signal;  // linear, once resolved
 };
 
 // Binds v(), i() and `time` to slots of the element, parameters to the card's scope.
@@ -38,11 +43,13 @@ public:
         names.emplace_back("time");
         return names;
     }
-    bool is_probe(std::string_view name) const override { return iequals(name, "v") || iequals(name, "i"); }
+    bool is_probe(std::string_view name) const override {
+        return iequals(name, "v") || iequals(name, "i") || iequals(name, "x");
+    }
     bool spice_power() const override { return true; }
     std::optional<std::size_t> bind_variable(std::string_view name) override {
         if (!iequals(name, "time")) return std::nullopt;
-        return add(Slot{Slot::Kind::time, ground, ground, {}, {}});
+        return add(Slot{Slot::Kind::time, ground, ground, {}, {}, {}});
     }
     std::optional<std::size_t> bind_probe(const expr::Node& call, Diagnostics& diags) override {
         auto arg = [&](std::size_t i) {
@@ -56,6 +63,19 @@ public:
             s.loc = call.loc;
             return add(s);
         }
+        if (iequals(call.text, "x") && (call.children.size() == 1 || call.children.size() == 2)) {
+            Circuit& circuit = reader_.context().circuit();
+            Slot s;
+            s.kind = Slot::Kind::displacement;
+            const Unknown a = reader_.context().node(arg(0));
+            if (a != ground) s.a = displacement_unknown(circuit, a, call.loc);
+            if (call.children.size() == 2) {
+                const Unknown b = reader_.context().node(arg(1));
+                if (b != ground) s.b = displacement_unknown(circuit, b, call.loc);
+            }
+            s.loc = call.loc;
+            return add(s);
+        }
         if (iequals(call.text, "i") && call.children.size() == 1) {
             Slot s;
             s.kind = Slot::Kind::branch_current;
@@ -64,8 +84,9 @@ public:
             return add(s);
         }
         diags.error(call.loc, fmt::format("{}: {}() takes {}", reader_.name(), call.text,
-                                          iequals(call.text, "v") ? "one node or two, v(node) or v(a,b)"
-                                                                  : "one element name, i(vsource)"));
+                                          iequals(call.text, "v")   ? "one node or two, v(node) or v(a,b)"
+                                          : iequals(call.text, "x") ? "one node or two, x(node) or x(a,b)"
+                                                                    : "one element name, i(vsource)"));
         return std::nullopt;
     }
 
@@ -101,15 +122,25 @@ public:
         for (Slot& s : slots_) {
             if (s.kind != Slot::Kind::branch_current) continue;
             const Element* e = circuit.find_element(s.element);
+            // Without a branch unknown, a current that is a linear signal of
+            // the unknowns and sources (a damper's b (v(a) - v(b))) is read as that.
+            if (e != nullptr && !e->branch()) {
+                if (auto signal = e->linear_current()) {
+                    s.kind = Slot::Kind::linear;
+                    s.signal = std::move(*signal);
+                    continue;
+                }
+            }
             if (e == nullptr || !e->branch()) {
                 std::vector<std::string> candidates;
                 for (const auto& other : circuit.elements())
-                    if (other->branch()) candidates.push_back(other->name());
+                    if (other->branch() || other->linear_current()) candidates.push_back(other->name());
                 diags.error(s.loc, e == nullptr
                                        ? fmt::format("{}: unknown element '{}' in i(){}", name(), s.element,
                                                      did_you_mean(s.element, candidates))
-                                       : fmt::format("{}: '{}' is a {}, which has no branch current; i() in a B "
-                                                     "source reads V, L, E, H or V-form B elements",
+                                       : fmt::format("{}: '{}' is a {}, whose current is not an unknown or a linear "
+                                                     "signal; i() in an expression reads V, L, E, H, V-form B, R, G, "
+                                                     "I and the mechanical springs, dampers and sources",
                                                      name(), s.element, e->kind()));
                 continue;
             }
@@ -136,17 +167,13 @@ public:
             // nodes at DC depends on its values, which is Newton's to find
             // out (an undetermined node then fails to converge, by name).
             g.dc_path(a_, b_, *this);
-            for (const Slot& s : slots_) {
-                if (s.kind != Slot::Kind::voltage) continue;
-                g.dc_path(s.a, a_, *this);
-                g.dc_path(s.b, a_, *this);
-            }
         }
+        // A current law conducts, for the DC checks, from each node it reads
+        // to its output; a V form's reading ties nothing.
         for (const Slot& s : slots_) {
-            if (s.kind == Slot::Kind::voltage) {
-                g.touches(s.a, *this);
-                g.touches(s.b, *this);
-            }
+            if (s.kind != Slot::Kind::voltage) continue;
+            for (Unknown n : {s.a, s.b})
+                if (n != ground) g.reads(n, *this, s.loc, output_ == Output::voltage ? n : a_);
         }
     }
 
@@ -168,9 +195,11 @@ private:
         for (std::size_t k = 0; k < slots_.size(); ++k) {
             const Slot& s = slots_[k];
             switch (s.kind) {
-                case Slot::Kind::voltage: values[k] = at(s.a) - at(s.b); break;
+                case Slot::Kind::voltage:
+                case Slot::Kind::displacement: values[k] = at(s.a) - at(s.b); break;
                 case Slot::Kind::branch_current: values[k] = at(s.a); break;
                 case Slot::Kind::time: values[k] = t; break;
+                case Slot::Kind::linear: values[k] = linear_value(s.signal, t, x); break;
             }
         }
     }
@@ -186,11 +215,22 @@ private:
     // The columns a slot reads, with their signs.
     static std::vector<std::pair<Unknown, double>> columns_of(const Slot& s) {
         switch (s.kind) {
-            case Slot::Kind::voltage: return {{s.a, 1.0}, {s.b, -1.0}};
+            case Slot::Kind::voltage:
+            case Slot::Kind::displacement: return {{s.a, 1.0}, {s.b, -1.0}};
             case Slot::Kind::branch_current: return {{s.a, 1.0}};
             case Slot::Kind::time: return {};
+            case Slot::Kind::linear: return s.signal.terms;
         }
         return {};
+    }
+
+    static double linear_value(const LinearSignal& signal, double t, std::span<const double> x) {
+        double v = signal.state_value(x);
+        if (signal.source != nullptr) {
+            SolutionView none;
+            v += signal.source_gain * signal.source->current(none, SourceContext{t, nullptr, false}).value_or(0.0);
+        }
+        return v;
     }
 
     // One Jacobian entry: row sign * column sign * d expr / d slot.
@@ -276,6 +316,9 @@ private:
     // One law on other unknowns: the same program, the same kinds of probe
     // in the same slots, the same output form.
     std::string batch_signature() const override {
+        // A linear slot reads a varying number of unknowns: such sources load one by one.
+        if (std::any_of(slots_.begin(), slots_.end(), [](const Slot& s) { return s.kind == Slot::Kind::linear; }))
+            return {};
         std::string signature = output_ == Output::voltage ? "bv" : "bi";
         for (const Slot& s : slots_) signature.push_back(static_cast<char>('0' + static_cast<int>(s.kind)));
         signature.push_back(':');
@@ -356,9 +399,11 @@ std::unique_ptr<LoadBatch> BehaviouralSource::make_batch(std::span<const Nonline
         for (std::size_t k = 0; k < slots_.size(); ++k) {
             const Slot& s = member.slots_[k];
             switch (s.kind) {
-                case Slot::Kind::voltage: batch->set_probe(k, m, s.a, s.b, false); break;
+                case Slot::Kind::voltage:
+                case Slot::Kind::displacement: batch->set_probe(k, m, s.a, s.b, false); break;
                 case Slot::Kind::branch_current: batch->set_probe(k, m, s.a, ground, false); break;
                 case Slot::Kind::time: batch->set_probe(k, m, ground, ground, true); break;
+                case Slot::Kind::linear: break;  // never batched (batch_signature)
             }
         }
         // The V form's branch row is v(n+) - v(n-) - expr: the result is taken from it.

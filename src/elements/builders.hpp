@@ -61,6 +61,10 @@ std::unique_ptr<Element> make_voltage_source(std::string name, SourceLoc loc, Un
 std::unique_ptr<Element> make_weighted_mass(std::string name, SourceLoc loc, Unknown node, double m, double g);
 std::unique_ptr<Element> make_current_source(std::string name, SourceLoc loc, Unknown a, Unknown b, SourceSpec spec,
                                              const char* kind);
+// The unknown X(t) = x(node), the node's displacement since t = 0, for
+// expressions that read x(node): created with its integrator on first use
+// (displacement_integrator.cpp).
+Unknown displacement_unknown(Circuit& circuit, Unknown node, SourceLoc loc);
 // An actuator's limited force: v(control) clipped to [-limit, limit], pushing `on` (saturated_force.cpp).
 std::unique_ptr<Element> make_saturated_force(std::string name, SourceLoc loc, Unknown on, Unknown against,
                                               Unknown control, double limit);

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <deque>
 #include <numeric>
+#include <optional>
 
 #include <fmt/format.h>
+
+#include "gravelsim/util/suggest.hpp"
 
 namespace gravelsim {
 namespace {
@@ -40,7 +43,8 @@ struct Edge {
 class Recorder final : public TopologyGraph {
 public:
     explicit Recorder(std::size_t unknowns)
-        : ground_slot(unknowns), touched(unknowns + 1, nullptr), settled(unknowns + 1, false) {}
+        : ground_slot(unknowns), touched(unknowns + 1, nullptr), settled(unknowns + 1, false),
+          read_at(unknowns + 1) {}
     void dc_path(Unknown a, Unknown b, const Element& by) override {
         dc.push_back({slot(a), slot(b), &by});
         touch(a, by);
@@ -62,6 +66,11 @@ public:
         settled[slot(a)] = settled[slot(b)] = true;
     }
     void touches(Unknown n, const Element& by) override { touch(n, by); }
+    void reads(Unknown n, const Element& by, SourceLoc where, Unknown towards) override {
+        dc.push_back({slot(n), slot(towards), &by});
+        settled[slot(n)] = true;
+        if (!read_at[slot(n)]) read_at[slot(n)] = where;
+    }
 
     std::size_t slot(Unknown u) const { return u == ground ? ground_slot : static_cast<std::size_t>(u); }
     void touch(Unknown n, const Element& by) {
@@ -72,6 +81,7 @@ public:
     std::size_t ground_slot;
     std::vector<const Element*> touched;  // first element seen at each node
     std::vector<bool> settled;            // some element gives the node a voltage
+    std::vector<std::optional<SourceLoc>> read_at;  // the first expression that reads the node
     std::vector<Edge> dc, constraints, dc_only_constraints;
 };
 
@@ -126,6 +136,28 @@ bool check_loops(const std::vector<Edge>& edges, std::size_t n, const char* what
 // inductor cutset: its voltage follows from the sources' derivatives, which
 // the transient's index reduction computes.) The DC-path check already names
 // such nodes when an operating point is computed.
+// A node that expressions read but no element connects: a misspelt name in
+// v() or x() (the expression created it), which no solver could determine.
+bool check_read_only_nodes(const Circuit& circuit, const Recorder& graph, Diagnostics& diags) {
+    bool clean = true;
+    std::vector<std::string> connected;
+    for (std::size_t u = 0; u + 1 < graph.touched.size(); ++u) {
+        if (graph.touched[u] == nullptr || !circuit.is_node(static_cast<Unknown>(u))) continue;
+        const std::string& label = circuit.unknown_name(static_cast<Unknown>(u));
+        connected.push_back(label.substr(2, label.size() - 3));
+    }
+    for (std::size_t u = 0; u + 1 < graph.touched.size(); ++u) {
+        if (!graph.read_at[u] || graph.touched[u] != nullptr || !circuit.is_node(static_cast<Unknown>(u))) continue;
+        const std::string& label = circuit.unknown_name(static_cast<Unknown>(u));
+        const std::string name = label.substr(2, label.size() - 3);
+        diags.error(*graph.read_at[u], fmt::format("unknown node '{}': expressions read it but no element connects "
+                                                   "it{}",
+                                                   name, did_you_mean(name, connected)));
+        clean = false;
+    }
+    return clean;
+}
+
 bool check_undetermined(const Circuit& circuit, const Recorder& graph, bool dc_path_checked, Diagnostics& diags) {
     std::vector<bool> inductive(graph.touched.size(), false);
     for (const auto& e : graph.dc_only_constraints) inductive[e.a] = inductive[e.b] = true;
@@ -151,7 +183,8 @@ bool check_topology(const Circuit& circuit, bool needs_dc_operating_point, Diagn
     Recorder graph(circuit.unknown_count());
     for (const auto& e : circuit.elements()) e->describe_topology(graph);
 
-    bool clean = check_loops(graph.constraints, n, "voltage sources", diags);
+    bool clean = check_read_only_nodes(circuit, graph, diags);
+    clean = check_loops(graph.constraints, n, "voltage sources", diags) && clean;
     if (needs_dc_operating_point && clean) {
         std::vector<Edge> at_dc = graph.constraints;
         at_dc.insert(at_dc.end(), graph.dc_only_constraints.begin(), graph.dc_only_constraints.end());

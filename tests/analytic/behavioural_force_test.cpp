@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,62 @@ TEST(BehaviouralForce, PositiveForcePushesOnUp_AsTheSourceForm) {
     ASSERT_GT(peak, 0.0);
     for (std::size_t r = 0; r < a.size(); ++r) EXPECT_NEAR(a[r], b[r], 1e-4 * peak) << "row " << r;
     EXPECT_GT(a[10], 0.0) << "a positive force moves `on` up";
+}
+
+// A spring written as a law of x(), F = -k x(top), on a mass with its
+// weight: the operating point finds the static deflection from the force
+// balance (as a spring card's), so a sine force f0 sin(wf t) from t = 0
+// gives the undamped oscillator's closed form about that position:
+//     x(t) = f0 / (k - m wf^2) (sin wf t - (wf / w) sin w t),  w = sqrt(k/m).
+double driven_displacement(double t) {
+    const double kk = 100.0, mm = 1.0, ff = 1.0, wf = 2 * std::numbers::pi * 1.0, w = std::sqrt(kk / mm);
+    return ff / (kk - mm * wf * wf) * (std::sin(wf * t) - wf / w * std::sin(w * t));
+}
+
+double worst_off_driven(const Table& out, double& peak) {
+    const auto time = out.values("time");
+    const auto x = out.values("x(top)");
+    double worst = 0.0;
+    peak = 0.0;
+    for (std::size_t r = 0; r < time.size(); ++r) {
+        worst = std::max(worst, std::abs(x[r] - driven_displacement(time[r])));
+        peak = std::max(peak, std::abs(driven_displacement(time[r])));
+    }
+    return worst;
+}
+
+TEST(BehaviouralForce, SpringLawOfDisplacement_CarriesTheWeightAndOscillates) {
+    const Table out = simulate(
+        "* spring as a law of x()\n"
+        "mass M top m=1 g=9.81\n"
+        "force K top 0 F={-100*x(top)}\n"
+        "force F top 0 SIN(0 1 1)\n"
+        ".tran 1e-3 3\n"
+        ".print tran x(top)\n"
+        ".end\n");
+    double peak = 0.0;
+    const double worst = worst_off_driven(out, peak);
+    std::printf("[ force ] spring as a law of x(): %.3g of the peak off the closed form\n", worst / peak);
+    EXPECT_LT(worst, 1e-4 * peak);  // without the static deflection the mass would fall 0.1 m
+}
+
+// i() of a damper in a law: F = i(d) = b v(top) gives back exactly what
+// the damper takes, so the mass on its spring is undamped again.
+TEST(BehaviouralForce, LawOfADampersForce_CancelsTheDamper) {
+    const Table out = simulate(
+        "* damper cancelled by a law of its force\n"
+        "mass M top m=1\n"
+        "spring K top 0 k=100\n"
+        "damper D top 0 b=2\n"
+        "force back top 0 F={i(d)}\n"
+        "force F top 0 SIN(0 1 1)\n"
+        ".tran 1e-3 3\n"
+        ".print tran x(top)\n"
+        ".end\n");
+    double peak = 0.0;
+    const double worst = worst_off_driven(out, peak);
+    std::printf("[ force ] damper cancelled through i(d): %.3g of the peak off the closed form\n", worst / peak);
+    EXPECT_LT(worst, 1e-4 * peak);
 }
 
 }  // namespace

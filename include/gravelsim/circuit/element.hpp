@@ -32,6 +32,14 @@ public:
     virtual void capacitive(Unknown a, Unknown b, const class Element& by) = 0;
     // The element only injects current at the node (current sources, controlled currents, control inputs).
     virtual void touches(Unknown node, const class Element& by) = 0;
+    // An expression of the element reads v(node) at `where` (a B source's
+    // probe, a force law's x()). Reading is no connection: a node that is
+    // only read is misspelt or missing. For the DC checks the element's
+    // output conducts as if from `node` to `towards` (whether it determines
+    // the node is Newton's to find out).
+    virtual void reads(Unknown node, const class Element& by, SourceLoc /*where*/, Unknown towards) {
+        dc_path(node, towards, by);
+    }
 };
 
 // A signal that is a fixed linear function of the unknowns, plus optionally
