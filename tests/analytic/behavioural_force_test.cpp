@@ -51,6 +51,31 @@ TEST(BehaviouralForce, ContinuousSkyhook_IsTheDampedOscillatorsStepResponse) {
     EXPECT_LT(worst, 1e-4 * peak);
 }
 
+// On a single mass against the inertial frame the on-off skyhook's switch,
+// v_b (v_b - 0) > 0, holds whenever the mass moves: the law is -c v again
+// (0 only at the instants v = 0, where -c v is 0 too), so the same closed form.
+TEST(BehaviouralForce, OnOffSkyhookOnASingleMass_IsTheDampedOscillatorsStepResponse) {
+    const Table out = simulate(
+        "* on-off skyhook mass\n"
+        ".param c=1200\n"
+        "mass M top m=250\n"
+        "spring K top 0 k=16000\n"
+        "force push top 0 PULSE(0 500 0 1e-9 1e-9 10 20)\n"
+        "force sky top 0 F={v(top)*v(top,0) > 0 ? -c*v(top,0) : 0}\n"
+        ".tran 1e-3 2\n"
+        ".print tran v(top)\n"
+        ".end\n");
+    const auto time = out.values("time");
+    const auto v = out.values("v(top)");
+    double worst = 0.0, peak = 0.0;
+    for (std::size_t r = 0; r < time.size(); ++r) {
+        worst = std::max(worst, std::abs(v[r] - step_velocity(time[r])));
+        peak = std::max(peak, std::abs(step_velocity(time[r])));
+    }
+    std::printf("[ force ] on-off skyhook on one mass: %.3g of the peak off the closed form\n", worst / peak);
+    EXPECT_LT(worst, 1e-4 * peak);
+}
+
 TEST(BehaviouralForce, PositiveForcePushesOnUp_AsTheSourceForm) {
     // The same push as a law of time (stepping just after t = 0, so the
     // operating point sees no force, as under the PULSE): the two agree in sign and size.
