@@ -206,14 +206,27 @@ private:
 
 class PwlWaveform final : public Waveform {
 public:
-    explicit PwlWaveform(const std::vector<double>& args) : args_(args) {
+    PwlWaveform(const std::vector<double>& args, PwlTiming timing) : args_(args), timing_(timing) {
         for (std::size_t i = 0; i + 1 < args.size(); i += 2) {
             times_.push_back(args[i]);
             values_.push_back(args[i + 1]);
         }
     }
 
-    [[nodiscard]] double value(double t) const override {
+    [[nodiscard]] double value(double t) const override { return table_value(local(t)); }
+
+private:
+    // The time in the table: shifted by TD=, and past the last point folded
+    // back into [R, t_last] when the table repeats.
+    [[nodiscard]] double local(double t) const {
+        t -= timing_.delay;
+        if (!timing_.repeat_from || t <= times_.back()) return t;
+        const double period = times_.back() - *timing_.repeat_from;
+        if (!(period > 0)) return t;
+        return *timing_.repeat_from + std::fmod(t - times_.back(), period);
+    }
+
+    [[nodiscard]] double table_value(double t) const {
         const std::size_t n = times_.size();
         if (t < times_[0]) return values_[0];
         // ngspice scans segments in order and takes the first point within a
@@ -233,8 +246,10 @@ public:
         return values_[n - 1];
     }
 
+public:
     // Right-sided: the slope of the segment starting at or containing t.
     [[nodiscard]] double derivative(double t) const override {
+        t = local(t);
         auto after = std::upper_bound(times_.begin(), times_.end(), t);
         if (after == times_.begin() || after == times_.end()) return 0.0;
         auto i = static_cast<std::size_t>(after - times_.begin());
@@ -245,15 +260,34 @@ public:
     [[nodiscard]] double higher_derivative(double, int) const override { return 0.0; }
 
     [[nodiscard]] std::vector<double> breakpoints(double tstart, double tstop) const override {
-        std::vector<double> times = times_;
+        std::vector<double> times;
+        for (double t : times_) times.push_back(t + timing_.delay);
+        if (timing_.repeat_from) {
+            const double period = times_.back() - *timing_.repeat_from;
+            if (period > 0) {
+                // Each repetition's corners, up to tstop (a bounded count: the budget grows with them anyway).
+                for (double shift = period; times_.back() + timing_.delay + shift - period <= tstop; shift += period) {
+                    for (double t : times_)
+                        if (t > *timing_.repeat_from) times.push_back(t + timing_.delay + shift);
+                    if (times.size() > 10'000'000) break;
+                }
+            }
+        }
         keep_within(times, tstart, tstop);
         return times;
+    }
+
+    [[nodiscard]] double highest_frequency() const override {
+        if (!timing_.repeat_from) return 0.0;
+        const double period = times_.back() - *timing_.repeat_from;
+        return period > 0 ? 1.0 / period : 0.0;
     }
 
     [[nodiscard]] std::string describe() const override { return describe_call("PWL", args_); }
 
 private:
     std::vector<double> args_;
+    PwlTiming timing_;
     std::vector<double> times_;
     std::vector<double> values_;
 };
@@ -315,16 +349,24 @@ WaveformPtr make_pulse(const std::vector<double>& args, const TranTiming& timing
     return std::make_shared<PulseWaveform>(args, timing);
 }
 
-WaveformPtr make_pwl(const std::vector<double>& args) {
+WaveformPtr make_pwl(const std::vector<double>& args, PwlTiming timing) {
     throw_if_invalid("pwl", args);
-    return std::make_shared<PwlWaveform>(args);
+    if (timing.repeat_from) {
+        bool a_point = false;
+        for (std::size_t i = 0; i < args.size(); i += 2) a_point = a_point || args[i] == *timing.repeat_from;
+        if (!a_point)
+            throw std::invalid_argument(fmt::format("PWL R={} must be one of the table's times", *timing.repeat_from));
+    }
+    return std::make_shared<PwlWaveform>(args, timing);
 }
 
 std::string check_waveform_args(const std::string& kind, const std::vector<double>& args) {
     if (iequals(kind, "sin")) return check_sin(args);
     if (iequals(kind, "pulse")) return check_pulse(args);
     if (iequals(kind, "pwl")) return check_pwl(args);
-    return "unknown waveform '" + kind + "'" + did_you_mean(kind, {"sin", "pulse", "pwl"});
+    if (iequals(kind, "exp")) return check_exp_args(args);
+    if (iequals(kind, "sffm")) return check_sffm_args(args);
+    return "unknown waveform '" + kind + "'" + did_you_mean(kind, {"sin", "pulse", "pwl", "exp", "sffm"});
 }
 
 }  // namespace gravelsim

@@ -7,53 +7,105 @@
 namespace gravelsim::elements {
 namespace {
 
-std::optional<WaveformPtr> read_function(CardReader& reader, const netlist::Item& call, bool spice_suffixes) {
-    std::string kind = to_lower(call.name);
-    static constexpr const char* known[] = {"sin", "pulse", "pwl"};
-    if (kind != "sin" && kind != "pulse" && kind != "pwl") {
-        std::vector<std::string> names(std::begin(known), std::end(known));
-        reader.error(call.name_loc, fmt::format("{}: unknown source function '{}'{}", reader.name(), call.name,
-                                                did_you_mean(kind, names)));
+constexpr const char* source_functions[] = {"sin", "pulse", "pwl", "exp", "sffm"};
+
+bool is_source_function(std::string_view word) {
+    for (const char* f : source_functions)
+        if (iequals(word, f)) return true;
+    return false;
+}
+
+// The function's arguments, numbers as written (the call's, or the values
+// after a bare function name).
+std::optional<WaveformPtr> make_function(CardReader& reader, const std::string& kind, const std::vector<double>& args,
+                                         SourceLoc loc, PwlTiming pwl_timing) {
+    std::string problem = check_waveform_args(kind, args);
+    if (!problem.empty()) {
+        // The arguments may come from instance parameters: name the instance path.
+        reader.error(loc, fmt::format("{}: {}", reader.context().qualified(reader.name()), problem));
         return std::nullopt;
     }
+    const TranTiming& timing = reader.context().timing();
+    try {
+        if (kind == "sin") return make_sin(args, timing);
+        if (kind == "pulse") return make_pulse(args, timing);
+        if (kind == "exp") return make_exp(args, timing);
+        if (kind == "sffm") return make_sffm(args, timing);
+        return make_pwl(args, pwl_timing);
+    } catch (const std::invalid_argument& e) {
+        reader.error(loc, fmt::format("{}: {}", reader.context().qualified(reader.name()), e.what()));
+        return std::nullopt;
+    }
+}
+
+std::optional<std::vector<double>> evaluate_all(CardReader& reader, const std::vector<netlist::Value>& written,
+                                                bool spice_suffixes) {
     std::vector<double> args;
-    args.reserve(call.args.size());
+    args.reserve(written.size());
     bool ok = true;
-    for (const auto& a : call.args) {
+    for (const auto& a : written) {
         auto v = reader.context().evaluate(a, spice_suffixes);
         if (v) args.push_back(*v);
         else ok = false;
     }
     if (!ok) return std::nullopt;
-    std::string problem = check_waveform_args(kind, args);
-    if (!problem.empty()) {
-        // The arguments may come from instance parameters: name the instance path.
-        reader.error(call.loc, fmt::format("{}: {}", reader.context().qualified(reader.name()), problem));
-        return std::nullopt;
-    }
-    const TranTiming& timing = reader.context().timing();
-    if (kind == "sin") return make_sin(args, timing);
-    if (kind == "pulse") return make_pulse(args, timing);
-    return make_pwl(args);
+    return args;
 }
 
-}  // namespace
+// A function's written form: its kind, where it is, and its arguments.
+struct FunctionText {
+    std::string kind;  // lower-case
+    std::string written;
+    SourceLoc name_loc, loc;
+    std::vector<netlist::Value> args;
+};
+
+// A bare function name (`SIN 0 1 1K`, ngspice's form without parentheses)
+// takes the plain values after it, up to a keyword or an assignment.
+FunctionText bare_function(CardReader& reader, const netlist::Item& name) {
+    FunctionText f{to_lower(name.value.text), name.value.text, name.loc, name.loc, {}};
+    while (const netlist::Item* next = reader.peek()) {
+        if (next->kind != netlist::Item::Kind::value) break;
+        const std::string& word = next->value.text;
+        if (!next->value.braced && (iequals(word, "dc") || iequals(word, "ac") || is_source_function(word))) break;
+        f.args.push_back(next->value);
+        reader.next();
+    }
+    return f;
+}
+
+}  // namespace}  // namespace
 
 std::optional<SourceSpec> read_source_spec(CardReader& reader, bool spice_suffixes) {
     SourceSpec spec;
     bool ok = true;
     bool have_dc = false;
+    std::optional<FunctionText> function;
+    PwlTiming pwl_timing;
+    auto take_function = [&](FunctionText f) {
+        if (function) {
+            reader.error(f.loc, fmt::format("{}: a second transient function; only one is allowed", reader.name()));
+            ok = false;
+            return;
+        }
+        if (!is_source_function(f.kind)) {
+            std::vector<std::string> names(std::begin(source_functions), std::end(source_functions));
+            reader.error(f.name_loc, fmt::format("{}: unknown source function '{}'{}", reader.name(), f.written,
+                                                 did_you_mean(f.kind, names)));
+            ok = false;
+            return;
+        }
+        function = std::move(f);
+    };
     while (const netlist::Item* item = reader.peek()) {
         if (item->kind == netlist::Item::Kind::call) {
             reader.next();
-            if (spec.transient) {
-                reader.error(item->loc, fmt::format("{}: a second transient function; only one is allowed", reader.name()));
-                ok = false;
-                continue;
-            }
-            auto w = read_function(reader, *item, spice_suffixes);
-            if (w) spec.transient = *w;
-            else ok = false;
+            take_function(FunctionText{to_lower(item->name), item->name, item->name_loc, item->loc, item->args});
+            continue;
+        }
+        if (!item->value.braced && is_source_function(item->value.text)) {
+            reader.next();
+            take_function(bare_function(reader, *item));
             continue;
         }
         if (reader.accept_keyword("dc")) {
@@ -69,7 +121,7 @@ std::optional<SourceSpec> read_source_spec(CardReader& reader, bool spice_suffix
             const netlist::Item* next = reader.peek();
             // An AC phase is the next plain value, if it is not a keyword or function.
             if (next != nullptr && next->kind == netlist::Item::Kind::value && !iequals(next->value.text, "dc") &&
-                !iequals(next->value.text, "ac")) {
+                !iequals(next->value.text, "ac") && !is_source_function(next->value.text)) {
                 auto phase = reader.next_number("AC phase", spice_suffixes);
                 if (phase) spec.ac_phase_degrees = *phase;
                 else ok = false;
@@ -80,6 +132,42 @@ std::optional<SourceSpec> read_source_spec(CardReader& reader, bool spice_suffix
         auto v = reader.next_number("value", spice_suffixes);
         if (v) { spec.dc = *v; have_dc = true; }
         else ok = false;
+    }
+    // ngspice's keyword forms: dc=, ac= (acmag=) and acphase=, and a PWL's TD= and R=.
+    if (reader.find_option("dc") != nullptr) {
+        auto v = reader.option("dc", spice_suffixes);
+        if (v) spec.dc = *v;
+        else ok = false;
+    }
+    for (const char* key : {"ac", "acmag"}) {
+        if (reader.find_option(key) == nullptr) continue;
+        auto v = reader.option(key, spice_suffixes);
+        if (v) spec.ac_magnitude = *v;
+        else ok = false;
+    }
+    if (reader.find_option("acphase") != nullptr) {
+        auto v = reader.option("acphase", spice_suffixes);
+        if (v) spec.ac_phase_degrees = *v;
+        else ok = false;
+    }
+    if (function && function->kind == "pwl") {
+        if (reader.find_option("td") != nullptr) {
+            auto v = reader.option("td", spice_suffixes);
+            if (v) pwl_timing.delay = *v;
+            else ok = false;
+        }
+        if (reader.find_option("r") != nullptr) {
+            auto v = reader.option("r", spice_suffixes);
+            if (v) pwl_timing.repeat_from = *v;
+            else ok = false;
+        }
+    }
+    if (function && ok) {
+        auto args = evaluate_all(reader, function->args, spice_suffixes);
+        if (!args) return std::nullopt;
+        auto w = make_function(reader, function->kind, *args, function->loc, pwl_timing);
+        if (!w) return std::nullopt;
+        spec.transient = *w;
     }
     if (!ok) return std::nullopt;
     if (!spec.transient) spec.transient = make_dc(spec.dc);

@@ -128,6 +128,9 @@ INSTANTIATE_TEST_SUITE_P(
                       CrossCheck{"diode_rectifier.cir", "1u 300u 0 10n"},
                       CrossCheck{"diode_clipper.cir", "5u 3m 0 50n"},
                       CrossCheck{"diode_ic_hold.cir", "10u 3m 0 20n"},
+                      CrossCheck{"source_forms.cir", "10u 3m 0 0.2u"},
+                      CrossCheck{"exp_sffm.cir", "5u 3m 0 5n"},
+                      CrossCheck{"pwl_delay_repeat.cir", "5u 3m 0 0.1u"},
                       CrossCheck{"switch_rc.cir", "10u 3m 0 10n"}),
     [](const ::testing::TestParamInfo<CrossCheck>& info) {
         std::string name = info.param.file;

@@ -1,5 +1,6 @@
 #pragma once
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,10 +52,24 @@ WaveformPtr make_dc(double value);
 WaveformPtr make_sin(const std::vector<double>& args, const TranTiming& timing);
 // PULSE(V1 V2 [TD [TR [TF [PW [PER [NP]]]]]]).
 WaveformPtr make_pulse(const std::vector<double>& args, const TranTiming& timing);
-// PWL(t1 v1 t2 v2 ...): constant before t1 and after the last point.
-WaveformPtr make_pwl(const std::vector<double>& args);
+// PWL(t1 v1 t2 v2 ...): constant before t1 and after the last point, or
+// with TD= shifted by the delay and with R= repeating [R, t_last] for ever
+// (R one of the table's times), as ngspice's PWL options.
+struct PwlTiming {
+    double delay = 0.0;
+    std::optional<double> repeat_from;
+};
+WaveformPtr make_pwl(const std::vector<double>& args, PwlTiming timing = {});
 
-// Checks the argument list of a waveform kind ("sin", "pulse", "pwl");
+// EXP(V1 V2 [TD1 [TAU1 [TD2 [TAU2]]]]), ngspice's defaults TAU1 = TAU2 = tstep,
+// TD2 = TD1 + tstep (exp_sffm_waveforms.cpp).
+WaveformPtr make_exp(const std::vector<double>& args, const TranTiming& timing);
+// SFFM(VO VA [FC [MDI [FS [PHASEC [PHASES]]]]]), FC and FS defaulting to 1/tstop.
+WaveformPtr make_sffm(const std::vector<double>& args, const TranTiming& timing);
+std::string check_exp_args(const std::vector<double>& args);
+std::string check_sffm_args(const std::vector<double>& args);
+
+// Checks the argument list of a waveform kind ("sin", "pulse", "pwl", "exp", "sffm");
 // returns an empty string if fine, else a message naming the problem.
 std::string check_waveform_args(const std::string& kind, const std::vector<double>& args);
 
