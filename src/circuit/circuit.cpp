@@ -62,4 +62,14 @@ std::vector<std::string> Circuit::element_names() const {
     return names;
 }
 
+void Circuit::add_every_signal_output() {
+    for (std::size_t u = 0; u < unknown_count(); ++u) {
+        auto unknown = static_cast<Unknown>(u);
+        if (is_node(unknown)) outputs.push_back({unknown_name(unknown), std::make_unique<VoltageProbe>(unknown, ground), {}});
+    }
+    for (const auto& e : elements_) {
+        if (e->branch()) outputs.push_back({"i(" + e->name() + ")", std::make_unique<CurrentProbe>(*e), {}});
+    }
+}
+
 }  // namespace gravelsim

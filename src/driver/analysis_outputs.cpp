@@ -41,18 +41,6 @@ private:
 };
 
 // Without .print tran, every node voltage and branch current is written.
-void add_default_outputs(Circuit& circuit) {
-    for (std::size_t u = 0; u < circuit.unknown_count(); ++u) {
-        auto unknown = static_cast<Unknown>(u);
-        if (circuit.is_node(unknown)) {
-            circuit.outputs.push_back({circuit.unknown_name(unknown), std::make_unique<VoltageProbe>(unknown, ground), {}});
-        }
-    }
-    for (const auto& e : circuit.elements()) {
-        if (e->branch()) circuit.outputs.push_back({"i(" + e->name() + ")", std::make_unique<CurrentProbe>(*e), {}});
-    }
-}
-
 class AcCsvSink final : public AcSink {
 public:
     AcCsvSink(const Circuit& circuit, std::optional<double> wavelength, CsvWriter& writer,
@@ -116,7 +104,7 @@ std::vector<double> write_transient(Circuit& circuit, const MnaSystem& system, C
     MeasurementRecorder measurements(circuit.measurements);
     std::optional<PipelinedCsvWriter> pipeline;
     if (writer != nullptr) {
-        if (circuit.outputs.empty()) add_default_outputs(circuit);
+        if (circuit.outputs.empty()) circuit.add_every_signal_output();
         std::vector<std::string> header{"time"};
         for (const auto& column : circuit.outputs) header.push_back(column.header);
         writer->write_header(header);

@@ -151,6 +151,19 @@ void Elaborator::read_print(const netlist::DotCard& card) {
                 circuit_->outputs.push_back({call_header(item), std::move(probe), item.loc});
             continue;
         }
+        // Xyce's output options: gravelsim always writes CSV, to -o FILE or standard output.
+        if (item.kind == netlist::Item::Kind::assignment && !item.value.braced &&
+            (iequals(item.name, "format") || iequals(item.name, "file") || iequals(item.name, "delimiter") ||
+             iequals(item.name, "precision") || iequals(item.name, "width"))) {
+            diags_.warning(item.name_loc, fmt::format("Xyce's .print option {}={} is ignored: gravelsim writes CSV, "
+                                                      "to the file given with -o (or to standard output)",
+                                                      to_lower(item.name), item.value.text));
+            continue;
+        }
+        if (item.kind == netlist::Item::Kind::value && !item.value.braced && iequals(item.value.text, "all")) {
+            circuit_->add_every_signal_output();
+            continue;
+        }
         // name={expression} or a bare {expression}.
         const netlist::Value& text = item.value;
         std::string header = item.kind == netlist::Item::Kind::assignment ? to_lower(item.name) : to_lower(text.text);

@@ -685,3 +685,27 @@ TEST(Reporting, RenderedMessage_HasFileLineColAndCaret) {
 
 }  // namespace
 }  // namespace gravelsim
+
+namespace gravelsim {
+namespace {
+
+TEST(PrintCard, XyceOutputOptions_AreWarnedAboutAndTheColumnsKept) {
+    auto e = test_support::elaborate_text("t\nV1 1 0 1\nR1 1 0 1k\n.tran 1u 10u\n.print tran format=csv file=out.csv v(1)\n");
+    ASSERT_FALSE(e->diags.has_errors()) << e->messages();
+    const char* tail = " is ignored: gravelsim writes CSV, to the file given with -o (or to standard output)";
+    EXPECT_TRUE(warning_at(*e, std::string("Xyce's .print option format=csv") + tail, 5, 13));
+    EXPECT_TRUE(warning_at(*e, std::string("Xyce's .print option file=out.csv") + tail, 5, 24));
+    ASSERT_EQ(e->circuit->outputs.size(), 1u);
+    EXPECT_EQ(e->circuit->outputs[0].header, "v(1)");
+}
+
+TEST(PrintCard, All_IsEveryNodeVoltageAndBranchCurrentThenTheNamedColumns) {
+    auto e = test_support::elaborate_text("t\nV1 1 0 1\nR1 1 2 1k\nL1 2 0 1m\n.tran 1u 10u\n.print tran all v(1,2)\n");
+    ASSERT_FALSE(e->diags.has_errors()) << e->messages();
+    std::vector<std::string> headers;
+    for (const auto& c : e->circuit->outputs) headers.push_back(c.header);
+    EXPECT_EQ(headers, (std::vector<std::string>{"v(1)", "v(2)", "i(v1)", "i(l1)", "v(1,2)"}));
+}
+
+}  // namespace
+}  // namespace gravelsim

@@ -39,6 +39,9 @@ public:
 
     AnalysisSpec analysis;
     std::vector<OutputColumn> outputs;  // .print tran columns, in order
+    // Appends every node voltage, then every branch current, as columns:
+    // the table without any .print tran, and `.print tran all`'s.
+    void add_every_signal_output();
     // Signals whose running integral the integrator carries along (x(node),
     // e(element)); IntegralProbe q reads the integral of integrands[q].
     std::vector<ProbePtr> integrands;
