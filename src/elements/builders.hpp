@@ -10,6 +10,7 @@ namespace gravelsim::elements {
 std::unique_ptr<Element> build_resistor(CardReader& reader);
 std::unique_ptr<Element> build_capacitor(CardReader& reader);
 std::unique_ptr<Element> build_inductor(CardReader& reader);
+std::unique_ptr<Element> build_mutual_inductance(CardReader& reader);
 std::unique_ptr<Element> build_voltage_source(CardReader& reader);
 std::unique_ptr<Element> build_current_source(CardReader& reader);
 std::unique_ptr<Element> build_vcvs(CardReader& reader);
