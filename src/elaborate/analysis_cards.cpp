@@ -17,7 +17,7 @@ namespace {
 constexpr double max_count_option = 1e15;
 
 bool is_ignored_card(const std::string& command) {
-    static const char* ignored[] = {"save", "temp", "plot", "width", "probe", "nodeset", "global", "func",
+    static const char* ignored[] = {"save", "temp", "plot", "width", "probe", "nodeset", "global",
                                     "csparam", "title", "four", "disto", "noise", "sens", "pz", "tf"};
     for (const char* c : ignored)
         if (command == c) return true;
@@ -25,14 +25,14 @@ bool is_ignored_card(const std::string& command) {
 }
 
 bool is_known_card(const std::string& command) {
-    static const char* known[] = {"param", "tran", "options", "option", "opt", "ic", "print", "op", "road", "ac", "modes", "meas", "measure", "step", "model"};
+    static const char* known[] = {"param", "func", "tran", "options", "option", "opt", "ic", "print", "op", "road", "ac", "modes", "meas", "measure", "step", "model"};
     for (const char* c : known)
         if (command == c) return true;
     return is_ignored_card(command);
 }
 
 std::vector<std::string> known_card_names() {
-    return {"param", "tran", "ac", "op", "modes", "meas", "step", "options", "ic", "print", "road", "model", "subckt", "ends", "include", "end", "control", "endc"};
+    return {"param", "func", "tran", "ac", "op", "modes", "meas", "step", "options", "ic", "print", "road", "model", "subckt", "ends", "include", "end", "control", "endc"};
 }
 
 }  // namespace

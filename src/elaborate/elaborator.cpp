@@ -1,6 +1,7 @@
 #include "gravelsim/elaborate/elaborator.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -38,6 +39,7 @@ std::unique_ptr<Circuit> Elaborator::run(const netlist::Netlist& netlist) {
 
     read_steps(netlist.top);
     define_stepped_parameters(netlist.top);
+    read_functions(netlist.top, globals_);
     read_parameters(netlist.top, globals_, true);
     for (std::size_t i = 0; i < options_.overrides.size(); ++i) {
         if (override_used_[i]) continue;
@@ -96,6 +98,50 @@ void Elaborator::read_parameters(const netlist::Scope& scope, ParamScope& params
             }
             if (auto v = evaluate_value(*value, params, diags_)) params.set(name, *v, item.name_loc);
         }
+    }
+}
+
+void Elaborator::read_functions(const netlist::Scope& scope, ParamScope& params) {
+    for (const auto& statement : scope.statements) {
+        const auto* card = std::get_if<netlist::DotCard>(&statement);
+        if (card == nullptr || card->command != "func") continue;
+        const auto& items = card->items;
+        // name(args)={body}, or name(args) {body}.
+        const netlist::Item* head = items.empty() ? nullptr : &items[0];
+        const netlist::Value* body = nullptr;
+        if (head != nullptr && head->kind == netlist::Item::Kind::assignment && head->key_is_call && items.size() == 1) {
+            body = &head->value;
+        } else if (head != nullptr && head->kind == netlist::Item::Kind::call && items.size() == 2 &&
+                   items[1].kind == netlist::Item::Kind::value) {
+            body = &items[1].value;
+        }
+        if (body == nullptr) {
+            diags_.error(head != nullptr ? head->loc : card->loc,
+                         "expected '.func NAME(ARG, ...) {EXPRESSION}' (or NAME(ARG, ...)={EXPRESSION})");
+            continue;
+        }
+        expr::UserFunction f;
+        f.loc = head->name_loc;
+        bool ok = true;
+        for (const auto& arg : head->args) {
+            std::string name = to_lower(arg.text);
+            const bool identifier = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_');
+            if (!identifier || std::find(f.parameters.begin(), f.parameters.end(), name) != f.parameters.end()) {
+                diags_.error(arg.loc, identifier ? fmt::format(".func {}: argument '{}' is named twice", head->name, arg.text)
+                                                 : fmt::format(".func {}: '{}' is not an argument name", head->name,
+                                                               arg.text));
+                ok = false;
+            }
+            f.parameters.push_back(std::move(name));
+        }
+        const auto builtins = expr::builtin_function_names();
+        if (std::any_of(builtins.begin(), builtins.end(), [&](const std::string& b) { return iequals(b, head->name); })) {
+            diags_.error(head->name_loc, fmt::format(".func {}: a built-in function of that name exists", head->name));
+            ok = false;
+        }
+        f.body = expr::parse(body->text, body->loc, diags_);
+        if (!f.body || !ok) continue;
+        params.define_function(to_lower(head->name), std::move(f));
     }
 }
 
@@ -268,10 +314,11 @@ void Elaborator::expand_instance(const netlist::ElementCard& card) {
     Frame* outer = frame_;
     frame_ = &inner;
     active_.push_back(def);
+    read_functions(def->body, params);
     read_parameters(def->body, params, false);
     for (const auto& statement : def->body.statements) {
         const auto* dot = std::get_if<netlist::DotCard>(&statement);
-        if (dot != nullptr && dot->command != "param") {
+        if (dot != nullptr && dot->command != "param" && dot->command != "func") {
             diags_.error(dot->loc, fmt::format("'.{}' is not allowed inside a subcircuit", dot->command));
         }
     }

@@ -38,6 +38,8 @@ public:
 
 private:
     void read_parameters(const netlist::Scope& scope, ParamScope& params, bool top_level);
+    // .func name(a, b) {body} (or name(a, b)={body}), into the scope's functions.
+    void read_functions(const netlist::Scope& scope, ParamScope& params);
     void report_unused_parameters();
     // A .meas of an analysis the netlist does not run would be dropped without a word.
     void report_unrun_measurements();

@@ -26,6 +26,15 @@ std::optional<double> ParamScope::parameter(std::string_view name) const {
     return std::nullopt;
 }
 
+const expr::UserFunction* ParamScope::user_function(std::string_view name) const {
+    std::string key = to_lower(name);
+    for (const ParamScope* s = this; s != nullptr; s = s->parent_) {
+        auto it = s->functions_.find(key);
+        if (it != s->functions_.end()) return &it->second;
+    }
+    return nullptr;
+}
+
 std::vector<std::string> ParamScope::parameter_names() const {
     std::vector<std::string> names;
     for (const ParamScope* s = this; s != nullptr; s = s->parent_)

@@ -101,6 +101,9 @@ public:
     ExpressionBinder(const ParamScope& params, ProbeFactory& factory) : params_(params), factory_(factory) {}
     std::optional<double> parameter(std::string_view name) const override { return params_.parameter(name); }
     std::vector<std::string> parameter_names() const override { return params_.parameter_names(); }
+    const expr::UserFunction* user_function(std::string_view name) const override {
+        return params_.user_function(name);
+    }
     bool is_probe(std::string_view name) const override { return ProbeFactory::is_probe_name(to_lower(name)); }
     std::optional<std::size_t> bind_probe(const expr::Node& call, Diagnostics&) override {
         std::vector<std::pair<std::string, SourceLoc>> args;

@@ -47,6 +47,9 @@ public:
         return iequals(name, "v") || iequals(name, "i") || iequals(name, "x");
     }
     bool spice_power() const override { return true; }
+    const expr::UserFunction* user_function(std::string_view name) const override {
+        return reader_.context().parameters().user_function(name);
+    }
     std::optional<std::size_t> bind_variable(std::string_view name) override {
         if (!iequals(name, "time")) return std::nullopt;
         return add(Slot{Slot::Kind::time, ground, ground, {}, {}, {}});

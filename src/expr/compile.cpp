@@ -60,9 +60,19 @@ private:
     void push(Code code, double value = 0, std::size_t index = 0) { ops_.push_back(Op{code, value, index}); }
     void fold_from(std::size_t start);
 
+    bool emit_user_call(const Node& node, const UserFunction& f);
+
     Binder& binder_;
     Diagnostics& diags_;
     std::vector<Op> ops_;
+    // The user functions being expanded, innermost last: their parameters'
+    // argument nodes, which are emitted in the caller's frame.
+    struct Frame {
+        const UserFunction* function;
+        std::vector<const Node*> arguments;
+    };
+    std::vector<Frame> frames_;
+    static constexpr std::size_t max_expansion_depth = 64;
 };
 
 bool Compiler::emit(const Node& node) {
@@ -107,6 +117,19 @@ void Compiler::fold_from(std::size_t start) {
 }
 
 bool Compiler::emit_identifier(const Node& node) {
+    if (!frames_.empty()) {
+        const Frame& frame = frames_.back();
+        const auto& names = frame.function->parameters;
+        for (std::size_t k = 0; k < names.size(); ++k) {
+            if (!iequals(names[k], node.text)) continue;
+            // The argument belongs to the caller: emit it there.
+            Frame inner = std::move(frames_.back());
+            frames_.pop_back();
+            const bool ok = emit(*inner.arguments[k]);
+            frames_.push_back(std::move(inner));
+            return ok;
+        }
+    }
     if (auto slot = binder_.bind_variable(node.text)) {
         push(Code::probe, 0, *slot);
         return true;
@@ -150,6 +173,30 @@ bool Compiler::emit_binary(const Node& node) {
     return true;
 }
 
+bool Compiler::emit_user_call(const Node& node, const UserFunction& f) {
+    if (node.children.size() != f.parameters.size()) {
+        diags_.error(name_loc(node), fmt::format("function '{}' takes {} argument{}, got {}", node.text,
+                                                 f.parameters.size(), f.parameters.size() == 1 ? "" : "s",
+                                                 node.children.size()));
+        return false;
+    }
+    if (frames_.size() >= max_expansion_depth) {
+        diags_.error(name_loc(node), fmt::format("function '{}' expands into itself more than {} times (a .func "
+                                                 "that calls itself?)",
+                                                 node.text, max_expansion_depth));
+        return false;
+    }
+    Frame frame{&f, {}};
+    for (const auto& child : node.children) {
+        if (!child) return malformed(node, "operand of");
+        frame.arguments.push_back(child.get());
+    }
+    frames_.push_back(std::move(frame));
+    const bool ok = emit(*f.body);
+    frames_.pop_back();
+    return ok;
+}
+
 bool Compiler::emit_ternary(const Node& node) {
     if (node.children.size() != 3 || !node.children[0] || !node.children[1] || !node.children[2]) {
         return malformed(node, "operator");
@@ -188,6 +235,7 @@ bool Compiler::emit_call(const Node& node) {
         push(Code::probe, 0, *slot);
         return true;
     }
+    if (const UserFunction* f = binder_.user_function(node.text)) return emit_user_call(node, *f);
     if (iequals(node.text, "pwl")) return emit_pwl(node);
     auto id = detail::find_builtin(node.text);
     if (!id) {

@@ -134,6 +134,7 @@ INSTANTIATE_TEST_SUITE_P(
                       CrossCheck{"value_keywords.cir", "10u 3m 0 0.1u"},
                       CrossCheck{"print_all.cir", "10u 3m 0 0.1u"},
                       CrossCheck{"mutual_inductance.cir", "10u 3m 0 0.1u"},
+                      CrossCheck{"user_functions.cir", "10u 2m 0 0.1u"},
                       CrossCheck{"switch_rc.cir", "10u 3m 0 10n"}),
     [](const ::testing::TestParamInfo<CrossCheck>& info) {
         std::string name = info.param.file;

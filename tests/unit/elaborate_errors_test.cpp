@@ -11,6 +11,8 @@
 #include "gravelsim/elaborate/elaborator.hpp"
 #include "gravelsim/netlist/parser.hpp"
 #include "support/simulate.hpp"
+#include "gravelsim/analysis/operating_point.hpp"
+#include "gravelsim/mna/mna_system.hpp"
 
 namespace gravelsim {
 namespace {
@@ -705,6 +707,29 @@ TEST(PrintCard, All_IsEveryNodeVoltageAndBranchCurrentThenTheNamedColumns) {
     std::vector<std::string> headers;
     for (const auto& c : e->circuit->outputs) headers.push_back(c.header);
     EXPECT_EQ(headers, (std::vector<std::string>{"v(1)", "v(2)", "i(v1)", "i(l1)", "v(1,2)"}));
+}
+
+TEST(UserFunctions, BothCardForms_AndSubcircuitScope_Evaluate) {
+    auto e = test_support::elaborate_text(
+        "t\n"
+        ".func sq(x)={x*x}\n"
+        ".func hyp(a, b) {sqrt(sq(a) + sq(b))}\n"
+        ".subckt load n\n"
+        ".func half(x) {x/2}\n"
+        "R1 n 0 {half(hyp(3k, 4k))}\n"
+        ".ends\n"
+        "V1 1 0 {hyp(3, 4)}\n"
+        "X1 1 load\n"
+        ".op\n");
+    ASSERT_FALSE(e->diags.has_errors()) << e->messages();
+    MnaSystem system(*e->circuit);
+    const std::vector<double> x = solve_operating_point(system, {}, 0.0);
+    const auto node = static_cast<std::size_t>(*e->circuit->find_node("1"));
+    EXPECT_DOUBLE_EQ(x[node], 5.0);
+    // 5 V across half of 5 kohm.
+    const Element* v1 = e->circuit->find_element("v1");
+    ASSERT_NE(v1, nullptr);
+    EXPECT_NEAR(x[static_cast<std::size_t>(*v1->branch())], -5.0 / 2500.0, 1e-15);
 }
 
 }  // namespace

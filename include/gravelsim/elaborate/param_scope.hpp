@@ -21,6 +21,9 @@ public:
     [[nodiscard]] bool defines(const std::string& lower_name) const { return values_.count(lower_name) != 0; }
     std::optional<double> parameter(std::string_view name) const override;
     std::vector<std::string> parameter_names() const override;
+    // .func definitions, scoped like parameters.
+    void define_function(const std::string& lower_name, expr::UserFunction f) { functions_[lower_name] = std::move(f); }
+    [[nodiscard]] const expr::UserFunction* user_function(std::string_view name) const override;
 
     struct Unused {
         std::string name;
@@ -39,6 +42,7 @@ private:
     };
     const ParamScope* parent_;
     std::unordered_map<std::string, Entry> values_;
+    std::unordered_map<std::string, expr::UserFunction> functions_;
 };
 
 }  // namespace gravelsim

@@ -33,6 +33,14 @@ using NodePtr = std::shared_ptr<const Node>;
 // walks over a returned tree are safe even for a generated 10^5-term sum.
 NodePtr parse(std::string_view text, SourceLoc start, Diagnostics& diags, int max_depth = 200);
 
+// A `.func name(a, b) {body}`: calls expand to the body with the
+// parameters bound to the call's arguments.
+struct UserFunction {
+    std::vector<std::string> parameters;  // lower-case
+    NodePtr body;
+    SourceLoc loc;  // the name on the .func card
+};
+
 // Resolves names while compiling. Identifiers are parameters; calls whose name
 // the binder recognises as a probe (v, i, x, a, p, e, ...) become runtime slots.
 class Binder {
@@ -52,6 +60,8 @@ public:
     // ngspice's behavioural-source power: x**y, x^y and pow(x, y) are |x|^y
     // (so (-2)**3 = 8 there; pwr() keeps the sign).
     [[nodiscard]] virtual bool spice_power() const { return false; }
+    // A user function (.func) by name, case-insensitively; nullptr if none.
+    [[nodiscard]] virtual const UserFunction* user_function(std::string_view /*name*/) const { return nullptr; }
 };
 
 // A compiled expression: a flat stack program, cheap to evaluate at every
