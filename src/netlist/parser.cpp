@@ -36,7 +36,7 @@ void Parser::parse_top(std::uint32_t file) {
 
 void Parser::run_pass(std::uint32_t file) {
     includes_.push_back({file_identity(sources_.path(file)), sources_.path(file)});
-    parse_body(file, true);
+    parse_body(file, true, std::nullopt);
     includes_.pop_back();
 }
 
@@ -51,10 +51,10 @@ void Parser::finish_items(std::vector<Item>& items) {
     if (!building()) check_expression_syntax(items, *diags_);
 }
 
-void Parser::parse_body(std::uint32_t file, bool top) {
+void Parser::parse_body(std::uint32_t file, bool top, std::optional<std::string> wanted_section, SourceLoc wanted_loc) {
     LineReader reader(sources_, file, limits_.max_line_length);
     ItemGrouper grouper(*diags_);
-    FileContext ctx{file, top, open_.size(), reader, grouper};
+    FileContext ctx{file, top, open_.size(), reader, grouper, std::move(wanted_section), std::nullopt, {}, wanted_loc, false};
 
     if (top) {
         // The first line is the title whatever it says, as in every SPICE.
@@ -76,13 +76,39 @@ void Parser::parse_body(std::uint32_t file, bool top) {
         if (line.unusable) continue;
         bool lexed_ok = lexer.lex(line, tokens, *diags_);
         if (tokens.empty()) continue;  // an unterminated expression swallowed it all
+        if (library_section_line(ctx, tokens)) continue;
+        if (!reads_line(ctx)) continue;
         // Most of a large netlist is element cards of plain words; grouping
         // them could not report anything, so the first pass skips the work.
         if (!building() && lexed_ok && lexer.only_words() && tokens.front().text.front() != '.') continue;
         grouper.reset(line, tokens);
         if (card(ctx, tokens, lexed_ok) == Flow::stop) break;
     }
+    if (ctx.section) diags_->error(ctx.section_loc, fmt::format("library section '{}' is never closed by '.endl'", *ctx.section));
+    if (ctx.wanted_section && !ctx.section_found)
+        diags_->error(ctx.wanted_loc, fmt::format("no library section '{}' in {}", *ctx.wanted_section, sources_.path(file)));
     report_unclosed(ctx.subckt_base);
+}
+
+bool Parser::library_section_line(FileContext& ctx, std::span<const Token> tokens) {
+    const Token& first = tokens.front();
+    if (first.kind != TokenKind::word) return false;
+    if (iequals(first.text, ".endl")) {
+        if (!ctx.section) diags_->error(first.loc, "'.endl' without a library section ('.lib NAME') to close");
+        ctx.section.reset();
+        return true;
+    }
+    // `.lib NAME` (one word) opens a section; `.lib FILE NAME` includes one.
+    if (!iequals(first.text, ".lib") || tokens.size() != 2 || tokens[1].kind != TokenKind::word) return false;
+    if (ctx.section) {
+        diags_->error(first.loc, fmt::format("library section '{}' opens inside section '{}' (close it with '.endl' first)",
+                                             tokens[1].text, *ctx.section));
+        return true;
+    }
+    ctx.section = to_lower(tokens[1].text);
+    ctx.section_loc = first.loc;
+    if (ctx.section == ctx.wanted_section) ctx.section_found = true;
+    return true;
 }
 
 Parser::Flow Parser::card(FileContext& ctx, std::span<const Token> tokens, bool lexed_ok) {
@@ -144,7 +170,7 @@ Parser::Flow Parser::dot_card(FileContext& ctx, const Token& first, bool lexed_o
     } else if (command == "include" || command == "inc") {
         include(ctx);
     } else if (command == "lib") {
-        diags_->error(first.loc, "'.lib' is not supported; use .include");
+        include(ctx, true);
     } else {
         DotCard card;
         bool param_like = command == "param" || command == "func";

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -37,10 +38,16 @@ private:
         std::size_t subckt_base;  // open_ entries below this belong to including files
         LineReader& reader;
         ItemGrouper& grouper;
+        // Read through `.lib FILE SECTION`: only that section's lines count.
+        std::optional<std::string> wanted_section;
+        // The library section (`.lib NAME` ... `.endl`) the reader is inside, if any.
+        std::optional<std::string> section;
+        SourceLoc section_loc;
+        SourceLoc wanted_loc;        // where the .lib card names the wanted section
+        bool section_found = false;  // the wanted section was seen
     };
 
     void run_pass(std::uint32_t file);
-    void parse_body(std::uint32_t file, bool top);
     // `lexed_ok` false: the lexer reported an error and may have swallowed
     // the rest of the card.
     Flow card(FileContext& ctx, std::span<const Token> tokens, bool lexed_ok);
@@ -50,7 +57,16 @@ private:
     void open_subckt(FileContext& ctx, bool lexed_ok);
     void close_subckt(FileContext& ctx);
     void report_unclosed(std::size_t base);
-    void include(FileContext& ctx);
+    // .include FILE, or with `library` .lib FILE SECTION.
+    void include(FileContext& ctx, bool library = false);
+    // A `.lib NAME` or `.endl` line: opens or closes a library section.
+    // True if the line was one.
+    bool library_section_line(FileContext& ctx, std::span<const Token> tokens);
+    // Whether a line outside the section structure is read.
+    [[nodiscard]] static bool reads_line(const FileContext& ctx) {
+        return ctx.wanted_section ? ctx.section == ctx.wanted_section : !ctx.section;
+    }
+    void parse_body(std::uint32_t file, bool top, std::optional<std::string> wanted_section, SourceLoc wanted_loc = {});
 
     Scope& scope() { return open_.empty() ? netlist_.top : open_.back()->body; }
     [[nodiscard]] bool building() const { return pass_ == Pass::build; }
@@ -73,6 +89,7 @@ private:
     struct IncludeEntry {
         std::filesystem::path identity;
         std::string label;
+        std::optional<std::string> section;  // a .lib section of the file, or all of it
     };
     std::vector<IncludeEntry> includes_;  // the chain of files being read, top file first
     // Files already read, by identity: the build pass reads exactly the text

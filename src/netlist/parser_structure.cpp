@@ -97,10 +97,11 @@ void Parser::report_unclosed(std::size_t base) {
     open_.resize(std::min(open_.size(), base));
 }
 
-void Parser::include(FileContext& ctx) {
+void Parser::include(FileContext& ctx, bool library) {
     ItemGrouper& g = ctx.grouper;
+    const char* card = library ? "'.lib'" : "'.include'";
     if (g.size() < 2 || (g.token(1).kind != TokenKind::word && g.token(1).kind != TokenKind::expression)) {
-        diags_->error(g.token(0).loc, "'.include' needs a file name");
+        diags_->error(g.token(0).loc, fmt::format("{} needs a file name", card));
         return;
     }
     std::string written;
@@ -125,8 +126,18 @@ void Parser::include(FileContext& ctx) {
     }
     const SourceLoc where = g.span_loc(1, last);
     if (written.empty()) {
-        diags_->error(where, "'.include' needs a file name");
+        diags_->error(where, fmt::format("{} needs a file name", card));
         return;
+    }
+    std::optional<std::string> section;
+    SourceLoc section_loc;
+    if (library) {
+        if (last + 1 >= g.size() || g.token(last + 1).kind != TokenKind::word) {
+            diags_->error(where, "'.lib FILE SECTION' needs the section's name after the file");
+            return;
+        }
+        section = to_lower(g.token(last + 1).text);
+        section_loc = g.token(last + 1).loc;
     }
 
     std::filesystem::path path(written);
@@ -141,7 +152,8 @@ void Parser::include(FileContext& ctx) {
     }
     std::filesystem::path identity = file_identity(path);
     for (std::size_t k = 0; k < includes_.size(); ++k) {
-        if (includes_[k].identity != identity) continue;
+        // A library may read another section of itself.
+        if (includes_[k].identity != identity || includes_[k].section != section) continue;
         std::string chain;
         for (std::size_t m = k; m < includes_.size(); ++m) chain += includes_[m].label + " -> ";
         diags_->error(where, "include cycle: " + chain + label);
@@ -169,8 +181,8 @@ void Parser::include(FileContext& ctx) {
         file = sources_.add(label, std::move(text));
         read_files_.emplace(identity, file);
     }
-    includes_.push_back({std::move(identity), std::move(label)});
-    parse_body(file, false);
+    includes_.push_back({std::move(identity), std::move(label), section});
+    parse_body(file, false, section, section_loc);
     includes_.pop_back();
 }
 

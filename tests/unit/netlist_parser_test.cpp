@@ -845,9 +845,48 @@ TEST_F(ParserTest, End_AbsentLeavesSawEndFalse) {
     EXPECT_EQ(dot(n.top, 1).command, "ends_not");
 }
 
-TEST_F(ParserTest, Lib_IsNotSupported) {
-    parse("t\n.lib models.lib tt\n");
-    EXPECT_EQ(diag_lines(), (Strings{"2:1: error: '.lib' is not supported; use .include"}));
+TEST_F(ParserTest, Lib_ReadsOnlyTheNamedSection) {
+    TempDir dir;
+    dir.write("models.lib", "* corners\n.lib fast\nRf a b 1\n.endl\n.LIB slow\nRs a b 2\n.subckt cell x\n.ends\n.endl slow\n");
+    dir.write("main.cir", "main\n.lib models.lib SLOW\nR9 a b 1\n");
+    Netlist n = parse_file(dir.path() / "main.cir", sources_, diags_);
+    EXPECT_TRUE(diags_.entries().empty()) << diags_.render(sources_);
+    ASSERT_EQ(n.top.statements.size(), 2u);
+    EXPECT_EQ(element(n.top, 0).name, "Rs");
+    EXPECT_EQ(element(n.top, 1).name, "R9");
+    ASSERT_EQ(n.top.subckts.size(), 1u);
+}
+
+TEST_F(ParserTest, Lib_SectionsOfTheTopFileAreDefinitionsOnly) {
+    // A file may hold sections and read one of them itself.
+    TempDir dir;
+    dir.write("main.cir", "main\n.lib tt\nRt a b 1\n.endl\n.lib ff\nRf a b 1\n.endl\n.lib main.cir tt\nR9 a b 1\n");
+    Netlist n = parse_file(dir.path() / "main.cir", sources_, diags_);
+    EXPECT_TRUE(diags_.entries().empty()) << diags_.render(sources_);
+    ASSERT_EQ(n.top.statements.size(), 2u);
+    EXPECT_EQ(element(n.top, 0).name, "Rt");
+    EXPECT_EQ(element(n.top, 1).name, "R9");
+}
+
+TEST_F(ParserTest, Lib_MissingSectionUnclosedSectionAndStrayEndl_AreErrors) {
+    TempDir dir;
+    dir.write("models.lib", ".lib tt\nR1 a b 1\n");
+    dir.write("main.cir", "main\n.lib models.lib ff\n.endl\n.lib models.lib tt\n");
+    parse_file(dir.path() / "main.cir", sources_, diags_);
+    const std::string text = diags_.render(sources_);
+    EXPECT_NE(text.find("2:17: error: no library section 'ff' in"), std::string::npos) << text;
+    EXPECT_NE(text.find("3:1: error: '.endl' without a library section ('.lib NAME') to close"), std::string::npos) << text;
+    EXPECT_NE(text.find("1:1: error: library section 'tt' is never closed by '.endl'"), std::string::npos) << text;
+}
+
+TEST_F(ParserTest, Lib_WithoutSectionNameIsError) {
+    TempDir dir;
+    dir.write("models.lib", ".lib tt\n.endl\n");
+    dir.write("main.cir", "main\n.lib models.lib\n");
+    parse_file(dir.path() / "main.cir", sources_, diags_);
+    // `.lib models.lib` alone opens a section named models.lib, never closed.
+    EXPECT_NE(diags_.render(sources_).find("library section 'models.lib' is never closed"), std::string::npos)
+        << diags_.render(sources_);
 }
 
 // ---------------------------------------------------------------- dot cards
