@@ -173,7 +173,8 @@ void Parser::include(FileContext& ctx, bool library) {
         }
         std::string text;
         if (std::error_code ec = read_whole_file(path, text)) {
-            diags_->error(where, fmt::format("cannot open include file '{}': {}", label, ec.message()));
+            diags_->error(where, fmt::format("cannot open {} file '{}': {}", library ? "library" : "include", label,
+                                             ec.message()));
             return;
         }
         // From here on the tokens of this card may dangle: adding a file can move
