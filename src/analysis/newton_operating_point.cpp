@@ -341,6 +341,21 @@ std::vector<double> solve_newton_operating_point(const MnaSystem& system, double
     if (guess.empty()) {
         guess.assign(solver.size(), 0.0);
         solver.dae().initial_guess(guess);
+        // As ngspice: the operating point first with the .nodeset nodes held
+        // too, then released from there (a guess alone could still fall into
+        // another of several operating points).
+        const auto& nodesets = system.circuit().analysis.nodesets;
+        if (!nodesets.empty()) {
+            for (const auto& n : nodesets) guess[static_cast<std::size_t>(n.node)] = n.value;
+            std::vector<NodeInitialCondition> pinned = nodesets;
+            pinned.insert(pinned.end(), held.begin(), held.end());
+            NewtonSolver pinned_solver(system, dae, pinned);
+            try {
+                guess = solve_once(pinned_solver, t, guess);
+            } catch (const SimulationError&) {
+                // Unsolvable with the nodesets held: they stay a plain starting guess.
+            }
+        }
     }
     for (const auto& ic : held) guess[static_cast<std::size_t>(ic.node)] = ic.value;
     std::vector<double> x = solve_once(solver, t, std::move(guess));

@@ -17,7 +17,7 @@ namespace {
 constexpr double max_count_option = 1e15;
 
 bool is_ignored_card(const std::string& command) {
-    static const char* ignored[] = {"save", "temp", "plot", "width", "probe", "nodeset", "global",
+    static const char* ignored[] = {"save", "temp", "plot", "width", "probe", "global",
                                     "csparam", "title", "four", "disto", "noise", "sens", "pz", "tf"};
     for (const char* c : ignored)
         if (command == c) return true;
@@ -25,14 +25,14 @@ bool is_ignored_card(const std::string& command) {
 }
 
 bool is_known_card(const std::string& command) {
-    static const char* known[] = {"param", "func", "tran", "options", "option", "opt", "ic", "print", "op", "road", "ac", "modes", "meas", "measure", "step", "model"};
+    static const char* known[] = {"param", "func", "tran", "options", "option", "opt", "ic", "nodeset", "print", "op", "road", "ac", "modes", "meas", "measure", "step", "model"};
     for (const char* c : known)
         if (command == c) return true;
     return is_ignored_card(command);
 }
 
 std::vector<std::string> known_card_names() {
-    return {"param", "func", "tran", "ac", "op", "modes", "meas", "step", "options", "ic", "print", "road", "model", "subckt", "ends", "include", "end", "control", "endc"};
+    return {"param", "func", "tran", "ac", "op", "modes", "meas", "step", "options", "ic", "nodeset", "print", "road", "model", "subckt", "ends", "include", "end", "control", "endc"};
 }
 
 }  // namespace
@@ -268,7 +268,7 @@ void Elaborator::read_analysis_cards(const netlist::Scope& top) {
         if (card == nullptr) continue;
         const std::string& c = card->command;
         if (c == "options" || c == "option" || c == "opt") read_options(*card);
-        else if (c == "ic") read_initial_conditions(*card);
+        else if (c == "ic" || c == "nodeset") read_initial_conditions(*card);
         else if (c == "print") read_print(*card);
         else if (c == "op") {
             circuit_->analysis.op = true;
@@ -438,25 +438,27 @@ void Elaborator::check_ac_rows() {
 }
 
 void Elaborator::read_initial_conditions(const netlist::DotCard& card) {
+    const std::string command = "." + card.command;
+    auto& into = card.command == "nodeset" ? circuit_->analysis.nodesets : circuit_->analysis.initial_conditions;
     for (const auto& item : card.items) {
         if (item.kind != netlist::Item::Kind::assignment || !item.key_is_call || !iequals(item.name, "v") ||
             item.args.size() != 1) {
-            diags_.error(item.loc, "expected v(node)=value on a .ic card");
+            diags_.error(item.loc, fmt::format("expected v(node)=value on a {} card", command));
             continue;
         }
         std::string name = to_lower(item.args[0].text);
         auto node = circuit_->find_node(name);
         if (!node) {
-            diags_.error(item.args[0].loc, fmt::format(".ic names unknown node '{}'{}", item.args[0].text,
+            diags_.error(item.args[0].loc, fmt::format("{} names unknown node '{}'{}", command, item.args[0].text,
                                                        did_you_mean(name, circuit_->node_names())));
             continue;
         }
         if (*node == ground) {
-            diags_.error(item.args[0].loc, ".ic cannot set the ground node");
+            diags_.error(item.args[0].loc, fmt::format("{} cannot set the ground node", command));
             continue;
         }
         auto v = evaluate_value(item.value, globals_, diags_);
-        if (v) circuit_->analysis.initial_conditions.push_back({*node, *v, item.loc});
+        if (v) into.push_back({*node, *v, item.loc});
     }
 }
 

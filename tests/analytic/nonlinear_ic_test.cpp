@@ -105,5 +105,26 @@ R1 b 0 1k
     }
 }
 
+// .nodeset picks one of several operating points: i = v^3 - v (with a 1 Gohm
+// leak) has v = 0 and v = +-sqrt(1 - 1e-9). Newton from 0 stays at 0; held
+// at the nodeset first and released, it settles on the root beside it.
+double bistable_operating_point(const std::string& nodeset) {
+    auto e = test_support::elaborate_text("bistable\nB1 1 0 I={v(1)*v(1)*v(1) - v(1)}\nR1 1 0 1G\nC1 1 0 1u\n" +
+                                          nodeset + "\n.op\n.end\n");
+    EXPECT_FALSE(e->diags.has_errors()) << e->messages();
+    MnaSystem system(*e->circuit);
+    const std::vector<double> x = solve_operating_point(system, {}, 0.0);
+    return x[static_cast<std::size_t>(*e->circuit->find_node("1"))];
+}
+
+TEST(NonlinearInitialConditions, Nodeset_ChoosesTheOperatingPointBesideIt) {
+    const double root = std::sqrt(1.0 - 1e-9);
+    EXPECT_NEAR(bistable_operating_point(""), 0.0, 1e-12);
+    EXPECT_NEAR(bistable_operating_point(".nodeset v(1)=0.9"), root, 1e-12);
+    EXPECT_NEAR(bistable_operating_point(".nodeset v(1)=-0.8"), -root, 1e-12);
+    // Held at 0.3 the network has its node fixed there; released, it falls to 0, its nearest root.
+    EXPECT_NEAR(bistable_operating_point(".nodeset v(1)=0.3"), 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace gravelsim

@@ -81,6 +81,9 @@ struct AnalysisSpec {
     bool modes = false;
     SourceLoc op_loc, modes_loc;
     std::vector<NodeInitialCondition> initial_conditions;
+    // .nodeset: where the DC operating point's Newton starts (a network
+    // with several operating points settles on the one near them).
+    std::vector<NodeInitialCondition> nodesets;
     SolverOptions options;
     std::vector<StepAxis> steps;  // empty: one run, no sweep
 };
