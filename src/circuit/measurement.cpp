@@ -34,13 +34,36 @@ std::vector<std::vector<std::vector<double>>> empty_columns(const std::vector<Me
     return columns;
 }
 
+// PARAM=: the formula of the earlier results; it fails with the first of them that failed.
+MeasureOutcome evaluate_formula(const Measurement& m, const std::vector<Measurement>& all,
+                                const std::vector<double>& earlier) {
+    MeasureOutcome o;
+    std::vector<double> inputs;
+    for (std::size_t slot : m.formula_inputs) {
+        const double v = earlier[slot];
+        if (std::isnan(v)) {
+            o.failure = fmt::format("it reads '{}', which failed", all[slot].name);
+            return o;
+        }
+        inputs.push_back(v);
+    }
+    o.value = m.formula->evaluate(inputs);
+    if (!std::isfinite(o.value)) o.failure = fmt::format("its expression is {} here", o.value);
+    return o;
+}
+
 MeasurementRecorder::Outcomes evaluate_all(const std::vector<Measurement>& measurements, std::span<const double> x,
                                            const std::vector<std::vector<std::vector<double>>>& columns) {
     MeasurementRecorder::Outcomes out;
     out.values.reserve(measurements.size());
     for (std::size_t i = 0; i < measurements.size(); ++i) {
         const Measurement& m = measurements[i];
-        MeasureOutcome o = evaluate_measurement(m, x, columns[i]);
+        MeasureOutcome o;
+        if (m.kind == Measurement::Kind::param) {
+            o = evaluate_formula(m, measurements, out.values);
+        } else {
+            o = evaluate_measurement(m, x, columns[i]);
+        }
         out.values.push_back(o.failure.empty() ? o.value : std::numeric_limits<double>::quiet_NaN());
         if (!o.failure.empty())
             out.failures.push_back(fmt::format("{}{}warning: .meas {}: {}", m.where, m.where.empty() ? "" : ": ", m.name, o.failure));

@@ -63,6 +63,39 @@ std::optional<WrittenCall> split_call(const netlist::Value& v) {
     return call;
 }
 
+// Names in a PARAM= formula: the measurements defined before it (their
+// results, run-time slots), then parameters.
+class MeasureFormulaBinder final : public expr::Binder {
+public:
+    MeasureFormulaBinder(const ParamScope& params, const std::vector<Measurement>& earlier,
+                         std::vector<std::size_t>& inputs)
+        : params_(params), earlier_(earlier), inputs_(inputs) {}
+    std::optional<double> parameter(std::string_view name) const override { return params_.parameter(name); }
+    std::vector<std::string> parameter_names() const override {
+        std::vector<std::string> names = params_.parameter_names();
+        for (const auto& m : earlier_) names.push_back(m.name);
+        return names;
+    }
+    std::optional<std::size_t> bind_variable(std::string_view name) override {
+        for (std::size_t i = 0; i < earlier_.size(); ++i) {
+            if (!iequals(earlier_[i].name, name)) continue;
+            for (std::size_t slot = 0; slot < inputs_.size(); ++slot)
+                if (inputs_[slot] == i) return slot;
+            inputs_.push_back(i);
+            return inputs_.size() - 1;
+        }
+        return std::nullopt;
+    }
+    const expr::UserFunction* user_function(std::string_view name) const override {
+        return params_.user_function(name);
+    }
+
+private:
+    const ParamScope& params_;
+    const std::vector<Measurement>& earlier_;
+    std::vector<std::size_t>& inputs_;
+};
+
 }  // namespace
 
 // Reads one card; on any error reports it and adds nothing.
@@ -129,9 +162,12 @@ void Elaborator::read_measure(const netlist::DotCard& card) {
             return std::nullopt;
         }
         const Item& item = items[k++];
-        if (item.kind == Item::Kind::call) return add_channel(item.name, item.name_loc, item.loc, item.args, measured);
-        if (!ac && item.kind == Item::Kind::value && item.value.braced) {
-            ProbePtr p = read_tran_expression(item.value);
+        // par('expression'), ngspice's spelling of a {expression}.
+        const bool par = !ac && item.kind == Item::Kind::call && iequals(item.name, "par") && item.args.size() == 1;
+        if (item.kind == Item::Kind::call && !par)
+            return add_channel(item.name, item.name_loc, item.loc, item.args, measured);
+        if (par || (!ac && item.kind == Item::Kind::value && item.value.braced)) {
+            ProbePtr p = read_tran_expression(par ? item.args[0] : item.value);
             if (!p) return std::nullopt;
             if (measured) {
                 m.signal = std::move(p);
@@ -295,6 +331,24 @@ void Elaborator::read_measure(const netlist::DotCard& card) {
         read_options(&c, false);
     };
 
+    // PARAM='expression': a formula of the measurements before it and parameters.
+    if (items[k].kind == Item::Kind::assignment && !items[k].key_is_call && iequals(items[k].name, "param")) {
+        const Item& formula = items[k];
+        if (items.size() > k + 1) {
+            diags_.error(items[k + 1].loc, fmt::format("unexpected item in '.meas {}' after its PARAM=", m.name));
+            return;
+        }
+        m.kind = Measurement::Kind::param;
+        const auto& earlier = ac ? circuit_->ac_measurements : circuit_->measurements;
+        MeasureFormulaBinder binder(globals_, earlier, m.formula_inputs);
+        expr::NodePtr tree = expr::parse(formula.value.text, formula.value.loc, diags_);
+        if (!tree) return;
+        auto program = expr::compile(*tree, binder, diags_);
+        if (!program) return;
+        m.formula = std::move(*program);
+        (ac ? circuit_->ac_measurements : circuit_->measurements).push_back(std::move(m));
+        return;
+    }
     const Item& function_item = items[k];
     if (function_item.kind != Item::Kind::value || function_item.value.braced) {
         diags_.error(function_item.loc, fmt::format("expected a measurement function here; {}", usage));

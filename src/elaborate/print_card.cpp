@@ -141,6 +141,12 @@ void Elaborator::read_print(const netlist::DotCard& card) {
     ProbeFactory factory(*circuit_, diags_);
     for (std::size_t k = 1; k < card.items.size(); ++k) {
         const auto& item = card.items[k];
+        if (item.kind == netlist::Item::Kind::call && iequals(item.name, "par") && item.args.size() == 1) {
+            // ngspice's par('expression'): a column of that expression, headed by it.
+            if (ProbePtr probe = read_tran_expression(item.args[0]))
+                circuit_->outputs.push_back({to_lower(item.args[0].text), std::move(probe), item.loc});
+            continue;
+        }
         if (item.kind == netlist::Item::Kind::call) {
             std::string function = to_lower(item.name);
             if (!ProbeFactory::is_probe_name(function)) {

@@ -93,6 +93,42 @@ TEST(NgspiceMeasure, TranCrossingsValuesAndStatisticsAgree) {
     EXPECT_TRUE(std::isnan(ours.at("never")));
 }
 
+const char* const formula_netlist = R"(Measurements of measurements, and par()
+.param gain=3
+V1 in 0 1
+R1 in out 1k
+C1 out 0 1u IC=0
+.tran 10u 5m 0 10u UIC
+.options reltol=1e-6
+.meas tran t10 WHEN v(out)=0.1
+.meas tran t90 WHEN v(out)=0.9
+.meas tran rise PARAM='t90 - t10'
+.meas tran scaled MAX par('gain*v(out)')
+.meas tran ratio PARAM='scaled/gain'
+.meas tran never WHEN v(out)=2
+.meas tran follows PARAM='never*2'
+.end
+)";
+
+TEST(NgspiceMeasure, ParamFormulasAndParExpressionsAgree) {
+    auto reference = ngspice_measures(formula_netlist);
+    if (!reference) GTEST_SKIP() << "ngspice is not installed";
+    Measured ours = measure(formula_netlist);
+    auto near = [&](const std::string& name, double relative) {
+        ASSERT_TRUE(reference->values.count(name)) << name << " missing from ngspice's output:\n" << reference->log;
+        const double theirs = reference->values.at(name);
+        EXPECT_NEAR(ours.at(name), theirs, relative * std::abs(theirs)) << name;
+    };
+    near("rise", 1e-4);
+    near("scaled", 1e-4);
+    near("ratio", 1e-4);
+    // The 10-90 % rise of an RC is tau ln 9 exactly.
+    EXPECT_NEAR(ours.at("rise"), 1e-3 * std::log(9.0), 1e-4 * 1e-3 * std::log(9.0));
+    // A formula of a failed measurement fails, in both.
+    EXPECT_EQ(reference->values.count("follows"), 0u);
+    EXPECT_TRUE(std::isnan(ours.at("follows")));
+}
+
 const char* const ac_netlist = R"(RC low-pass sweep
 V1 in 0 AC 1
 R1 in out 1k

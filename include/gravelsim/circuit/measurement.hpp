@@ -9,6 +9,7 @@
 #include "gravelsim/circuit/ac_probe.hpp"
 #include "gravelsim/circuit/probe.hpp"
 #include "gravelsim/comfort/iso2631.hpp"
+#include "gravelsim/expr/expr.hpp"
 
 namespace gravelsim {
 
@@ -37,6 +38,7 @@ struct Measurement {
         max, min, pp, avg, rms, integ, min_at, max_at,  // statistics over FROM..TO
         aw, vdv, mtvv, crest,                           // ISO 2631-1 (tran only)
         find_at, find_when, when, trig_targ,
+        param,  // PARAM='expression' of earlier measurements and parameters
     };
     enum class Analysis { tran, ac };
     std::string name;  // lower-case
@@ -52,6 +54,10 @@ struct Measurement {
     comfort::Weighting weighting = comfort::Weighting::wk;  // aw, vdv, mtvv, crest
     SourceLoc loc;
     std::string where;  // "file:line:col" of the card, for run-time messages
+    // PARAM=: the formula, and for each of its slots the index (in the same
+    // list, tran or ac) of the earlier measurement it reads.
+    std::optional<expr::Program> formula;
+    std::vector<std::size_t> formula_inputs;
 };
 
 // A measurement's number, or NaN and why it could not be had (no crossing,
