@@ -305,6 +305,7 @@ void Elaborator::expand_instance(const netlist::ElementCard& card) {
     Frame inner;
     inner.prefix = frame_->prefix + to_lower(card.name) + ".";
     inner.params = &params;
+    inner.parent = frame_;
     for (std::size_t i = 0; i < def->pins.size(); ++i) {
         inner.ports[to_lower(def->pins[i].text)] = node(positional[i]->value);
     }
@@ -318,7 +319,11 @@ void Elaborator::expand_instance(const netlist::ElementCard& card) {
     read_parameters(def->body, params, false);
     for (const auto& statement : def->body.statements) {
         const auto* dot = std::get_if<netlist::DotCard>(&statement);
-        if (dot != nullptr && dot->command != "param" && dot->command != "func") {
+        if (dot != nullptr && dot->command == "model") read_model(*dot, inner.models, params);
+    }
+    for (const auto& statement : def->body.statements) {
+        const auto* dot = std::get_if<netlist::DotCard>(&statement);
+        if (dot != nullptr && dot->command != "param" && dot->command != "func" && dot->command != "model") {
             diags_.error(dot->loc, fmt::format("'.{}' is not allowed inside a subcircuit", dot->command));
         }
     }

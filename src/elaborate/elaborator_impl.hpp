@@ -15,6 +15,9 @@ struct Frame {
     ParamScope* params = nullptr;
     std::unordered_map<std::string, Unknown> ports;  // pin name -> the caller's unknown
     std::vector<const netlist::Scope*> definitions;  // innermost first, for subcircuit lookup
+    // .model cards of the subcircuit being expanded (its parameters in scope), before the outer ones.
+    std::unordered_map<std::string, DeviceModelPtr> models;
+    const Frame* parent = nullptr;
 };
 
 class Elaborator final : public BuildContext {
@@ -73,7 +76,9 @@ private:
     void read_roads(const netlist::Scope& top);
     // .model cards (model_card.cpp).
     void read_models(const netlist::Scope& scope);
-    void read_model(const netlist::DotCard& card);
+    // Into `into` (the top level's models_ or a subcircuit frame's), values evaluated in `params`.
+    void read_model(const netlist::DotCard& card, std::unordered_map<std::string, DeviceModelPtr>& into,
+                    ParamScope& params);
     bool check_model(const DeviceModel& model, const netlist::DotCard& card);
     void read_road(const netlist::DotCard& card);
 

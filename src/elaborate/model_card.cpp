@@ -48,6 +48,13 @@ std::optional<Assignment> split_argument(const netlist::Value& arg) {
     if (value_start == std::string::npos) value_start = arg.text.size();
     a.value = netlist::Value{trim(arg.text.substr(value_start)), arg.loc.advanced(static_cast<std::uint32_t>(value_start)),
                              false};
+    // IS={expression} or IS='expression' (a subcircuit's parameters in it): the expression inside.
+    const std::string& v = a.value.text;
+    if (v.size() >= 2 && ((v.front() == '{' && v.back() == '}') || (v.front() == '\'' && v.back() == '\''))) {
+        a.value.text = v.substr(1, v.size() - 2);
+        a.value.loc = a.value.loc.advanced(1);
+        a.value.braced = true;
+    }
     a.value.loc.length = static_cast<std::uint32_t>(std::max<std::size_t>(1, a.value.text.size()));
     return a;
 }
@@ -58,11 +65,12 @@ void Elaborator::read_models(const netlist::Scope& scope) {
     for (const auto& statement : scope.statements) {
         const auto* card = std::get_if<netlist::DotCard>(&statement);
         if (card == nullptr || card->command != "model") continue;
-        read_model(*card);
+        read_model(*card, models_, globals_);
     }
 }
 
-void Elaborator::read_model(const netlist::DotCard& card) {
+void Elaborator::read_model(const netlist::DotCard& card, std::unordered_map<std::string, DeviceModelPtr>& into,
+                            ParamScope& params) {
     const char* usage = "expected .model NAME TYPE(PARAMETER=VALUE ...)";
     if (card.items.size() < 2 || card.items[0].kind != netlist::Item::Kind::value) {
         diags_.error(card.items.empty() ? card.loc : card.items[0].loc, usage);
@@ -132,7 +140,7 @@ void Elaborator::read_model(const netlist::DotCard& card) {
             clean = false;
             continue;
         }
-        auto v = evaluate_value(a.value, globals_, diags_);
+        auto v = evaluate_value(a.value, params, diags_);
         if (!v) {
             clean = false;
             continue;
@@ -144,7 +152,7 @@ void Elaborator::read_model(const netlist::DotCard& card) {
     if (!clean) return;
     if (!check_model(model, card)) return;
     std::string key = model.name;  // not model.name itself: the model is moved from in the same call
-    if (!models_.emplace(std::move(key), std::make_shared<const DeviceModel>(std::move(model))).second) {
+    if (!into.emplace(std::move(key), std::make_shared<const DeviceModel>(std::move(model))).second) {
         diags_.error(name_item.loc, fmt::format("model '{}' is defined twice", name_item.value.text));
     }
 }
@@ -180,9 +188,26 @@ bool Elaborator::check_model(const DeviceModel& model, const netlist::DotCard& c
 
 DeviceModelPtr Elaborator::model(const netlist::Value& written, std::string_view type, std::string_view element_kind) {
     const std::string name = to_lower(written.text);
-    auto it = models_.find(name);
+    // The innermost subcircuit's own models first, then the enclosing ones, then the top level's.
+    auto it = models_.end();
+    for (const Frame* f = frame_; f != nullptr && it == models_.end(); f = f->parent) {
+        auto local = f->models.find(name);
+        if (local != f->models.end()) {
+            if (local->second->type != type) {
+                diags_.error(written.loc, fmt::format("model '{}' is a {} model; a {} needs a {} model", written.text,
+                                                      to_upper(local->second->type), element_kind,
+                                                      to_upper(std::string(type))));
+                return nullptr;
+            }
+            return local->second;
+        }
+    }
+    it = models_.find(name);
     if (it == models_.end()) {
         std::vector<std::string> names;
+        for (const Frame* f = frame_; f != nullptr; f = f->parent)
+            for (const auto& [n, m] : f->models)
+                if (m->type == type) names.push_back(n);
         for (const auto& [n, m] : models_)
             if (m->type == type) names.push_back(n);
         diags_.error(written.loc, fmt::format("unknown model '{}'{}; a {} needs a .model {} {}(...) card", written.text,
