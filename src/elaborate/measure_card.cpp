@@ -77,7 +77,8 @@ public:
         return names;
     }
     std::optional<std::size_t> bind_variable(std::string_view name) override {
-        for (std::size_t i = 0; i < earlier_.size(); ++i) {
+        // The latest measurement of that name (a name may be measured again).
+        for (std::size_t i = earlier_.size(); i-- > 0;) {
             if (!iequals(earlier_[i].name, name)) continue;
             for (std::size_t slot = 0; slot < inputs_.size(); ++slot)
                 if (inputs_[slot] == i) return slot;
@@ -124,8 +125,11 @@ void Elaborator::read_measure(const netlist::DotCard& card) {
     for (const auto* list : {&circuit_->measurements, &circuit_->ac_measurements}) {
         for (const auto& other : *list) {
             if (other.name == m.name) {
-                diags_.error(items[1].loc, fmt::format("a second measurement named '{}'", m.name));
-                return;
+                diags_.warning(items[1].loc, fmt::format("a second measurement named '{}': as in ngspice both are "
+                                                         "measured and reported, and formulas after this card read "
+                                                         "this one",
+                                                         m.name));
+                break;
             }
         }
     }

@@ -129,6 +129,27 @@ TEST(NgspiceMeasure, ParamFormulasAndParExpressionsAgree) {
     EXPECT_TRUE(std::isnan(ours.at("follows")));
 }
 
+// A name measured twice: ngspice measures and prints both, and a formula
+// after the second reads the second.
+const char* const redefined_netlist = R"(A measurement name defined twice
+V1 in 0 SIN(0.25 1 1k)
+R1 in 0 1k
+.tran 10u 2m 0 10u
+.meas tran x MAX v(in)
+.meas tran x MIN v(in)
+.meas tran y PARAM='x*2'
+.end
+)";
+
+TEST(NgspiceMeasure, RedefinedName_FormulasReadTheLastDefinition) {
+    auto reference = ngspice_measures(redefined_netlist);
+    if (!reference) GTEST_SKIP() << "ngspice is not installed";
+    Measured ours = measure(redefined_netlist);
+    ASSERT_TRUE(reference->values.count("y")) << reference->log;
+    EXPECT_NEAR(ours.at("y"), reference->values.at("y"), 1e-3);
+    EXPECT_NEAR(ours.at("y"), 2 * (0.25 - 1.0), 1e-6);  // twice the sine's minimum
+}
+
 const char* const ac_netlist = R"(RC low-pass sweep
 V1 in 0 AC 1
 R1 in out 1k
