@@ -9,25 +9,14 @@
 #include <fmt/format.h>
 
 #include "gravelsim/circuit/waveform.hpp"
+#include "waveform_args.hpp"
 
 namespace gravelsim {
 namespace {
 
+using namespace waveform_args;
+
 constexpr double two_pi = 2.0 * std::numbers::pi;
-
-double arg_or(const std::vector<double>& args, std::size_t index, double fallback) {
-    return index < args.size() ? args[index] : fallback;
-}
-// ngspice takes an explicit 0 for these as "not given".
-double nonzero_arg_or(const std::vector<double>& args, std::size_t index, double fallback) {
-    return index < args.size() && args[index] != 0.0 ? args[index] : fallback;
-}
-
-std::string describe_call(const char* name, const std::vector<double>& args) {
-    std::string out = std::string(name) + "(";
-    for (std::size_t i = 0; i < args.size(); ++i) out += fmt::format("{}{}", i > 0 ? " " : "", args[i]);
-    return out + ")";
-}
 
 // EXP(V1 V2 TD1 TAU1 TD2 TAU2): V1 until TD1, then a rise towards V2 with
 // TAU1, and from TD2 on a fall back towards V1 with TAU2 added to it.
@@ -53,9 +42,8 @@ public:
         return d;
     }
     [[nodiscard]] std::vector<double> breakpoints(double tstart, double tstop) const override {
-        std::vector<double> times;
-        for (double t : {td1_, td2_})
-            if (t >= tstart && t <= tstop && (times.empty() || times.back() != t)) times.push_back(t);
+        std::vector<double> times{td1_, td2_};
+        keep_within(times, tstart, tstop);
         return times;
     }
     [[nodiscard]] std::string describe() const override { return describe_call("EXP", args_); }
@@ -121,18 +109,9 @@ private:
     double vo_, va_, fc_, mdi_, fs_, phasec_, phases_;
 };
 
-std::string check_finite(const char* name, const std::vector<double>& args) {
-    for (std::size_t i = 0; i < args.size(); ++i)
-        if (!std::isfinite(args[i])) return fmt::format("{} value {} is not a finite number ({})", name, i + 1, args[i]);
-    return {};
-}
-
 std::string check_count(const char* name, const std::vector<double>& args, std::size_t min_count,
                         std::size_t max_count, const char* names) {
-    if (args.size() < min_count)
-        return fmt::format("{} needs at least {} values ({}), got {}", name, min_count, names, args.size());
-    if (args.size() > max_count)
-        return fmt::format("{} takes at most {} values ({}), got {}", name, max_count, names, args.size());
+    if (auto problem = check_counts(name, args, min_count, max_count, names); !problem.empty()) return problem;
     return check_finite(name, args);
 }
 

@@ -12,37 +12,12 @@
 #include <fmt/format.h>
 
 #include "gravelsim/util/suggest.hpp"
+#include "waveform_args.hpp"
 
 namespace gravelsim {
 namespace {
 
-// Arguments as the user wrote them, so messages show the card, not our
-// defaulted values.
-std::string describe_call(const char* name, const std::vector<double>& args) {
-    std::string out = name;
-    out += '(';
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        if (i > 0) out += ' ';
-        out += fmt::format("{}", args[i]);
-    }
-    out += ')';
-    return out;
-}
-
-double arg_or(const std::vector<double>& args, std::size_t index, double fallback) {
-    return index < args.size() ? args[index] : fallback;
-}
-
-// ngspice treats an explicit 0 like an omitted value for these parameters.
-double nonzero_arg_or(const std::vector<double>& args, std::size_t index, double fallback) {
-    return index < args.size() && args[index] != 0.0 ? args[index] : fallback;
-}
-
-void keep_within(std::vector<double>& times, double tstart, double tstop) {
-    std::erase_if(times, [&](double t) { return t < tstart || t > tstop; });
-    std::sort(times.begin(), times.end());
-    times.erase(std::unique(times.begin(), times.end()), times.end());
-}
+using namespace waveform_args;
 
 // Distance in representable doubles; ngspice's PWL treats times within 3 of
 // each other as the same point, which matters at vertical steps.
@@ -291,21 +266,6 @@ private:
     std::vector<double> times_;
     std::vector<double> values_;
 };
-
-std::string check_counts(const char* name, const std::vector<double>& args, std::size_t min_count,
-                         std::size_t max_count, const char* names) {
-    if (args.size() < min_count)
-        return fmt::format("{} needs at least {} values ({}), got {}", name, min_count, names, args.size());
-    if (args.size() > max_count)
-        return fmt::format("{} takes at most {} values ({}), got {}", name, max_count, names, args.size());
-    return {};
-}
-
-std::string check_finite(const char* name, const std::vector<double>& args) {
-    for (std::size_t i = 0; i < args.size(); ++i)
-        if (!std::isfinite(args[i])) return fmt::format("{} value {} is not a finite number ({})", name, i + 1, args[i]);
-    return {};
-}
 
 std::string check_sin(const std::vector<double>& args) {
     if (auto problem = check_counts("SIN", args, 2, 6, "VO VA FREQ TD THETA PHASE"); !problem.empty()) return problem;
