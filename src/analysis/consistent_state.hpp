@@ -49,6 +49,7 @@ public:
     void project(double t, const DelayedSignals* history, std::span<double> z);
     // See SourceTerms::read_derivatives_at.
     void read_derivatives_at(std::optional<double> at) { sources_.read_derivatives_at(at); }
+    void read_values_and_derivatives_at(std::optional<double> at) { sources_.read_values_and_derivatives_at(at); }
     void project_rates(double t, const DelayedSignals* history, std::span<double> zdot);
     // From the MNA unknowns before t, the form's z and z' consistent at t.
     // With `charges` (the rows of C x, under UIC) the state first takes

@@ -351,7 +351,7 @@ public:
                 // before it (PULSE's TD + TR, tested as t - TD < TR), and a
                 // restart with the old slope failed its first steps' error
                 // test, then went on at first order (difftest seed 11107).
-                consistent_.read_derivatives_at(right_of_corner(reached, next_stop(next_break)));
+                consistent_.read_values_and_derivatives_at(right_of_corner(reached, next_stop(next_break)));
                 restart(reached, original_.values(y_.data()));
                 const double first_step = initial_step(reached);
                 consistent_.read_derivatives_at(std::nullopt);

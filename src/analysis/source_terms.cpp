@@ -1,6 +1,7 @@
 #include "source_terms.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace gravelsim {
 
@@ -10,6 +11,23 @@ void SourceTerms::mna(double t, const DelayedSignals* history, int order, std::s
     SourceContext ctx{t, history};
     ctx.derivative = order;
     system_.sources(ctx, out);
+}
+
+// Values read after a corner are taken back to the corner along their slope
+// there: a jump's value after it, and elsewhere the value at the corner to
+// O(delta^2) (read at the shifted time itself, a continuous source was off by
+// slope * delta, which an inductor at rest beside it took for a real voltage:
+// difftest corner_slope_rlc_at_rest).
+void SourceTerms::read_order(double t, const DelayedSignals* history, int order, std::span<double> out) {
+    const double at = reading_time(t, order);
+    mna(at, history, order, out);
+    if (order != 0 || at == t) return;
+    slope_.resize(out.size());
+    mna(at, history, 1, slope_);
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const double back = (at - t) * slope_[i];
+        if (std::isfinite(back)) out[i] -= back;
+    }
 }
 
 std::span<const double> SourceTerms::at_order(double t, const DelayedSignals* history, int order) {
@@ -25,7 +43,7 @@ std::span<const double> SourceTerms::at_order(double t, const DelayedSignals* hi
     }
     if (!filled_[index]) {
         by_order_[index].resize(system_.size());
-        mna(order > 0 && derivatives_at_ ? *derivatives_at_ : t, history, order, by_order_[index]);
+        read_order(t, history, order, by_order_[index]);
         filled_[index] = true;
     }
     return by_order_[index];
@@ -40,13 +58,20 @@ double SourceTerms::combine(const std::vector<RhsTerm>& terms, double t, const D
 
 void SourceTerms::read_derivatives_at(std::optional<double> at) {
     derivatives_at_ = at;
+    values_too_ = false;
+    std::fill(filled_.begin(), filled_.end(), false);
+}
+
+void SourceTerms::read_values_and_derivatives_at(std::optional<double> at) {
+    derivatives_at_ = at;
+    values_too_ = at.has_value();
     std::fill(filled_.begin(), filled_.end(), false);
 }
 
 void SourceTerms::evaluate(double t, const DelayedSignals* history, int order, std::span<double> out) {
     const std::size_t n0 = system_.size();
     if (!form_.reduced() && !form_.transformed()) {
-        mna(order > 0 && derivatives_at_ ? *derivatives_at_ : t, history, order, out);
+        read_order(t, history, order, out);
         return;
     }
     // The history may change between calls at the same t (a sample replaced

@@ -26,15 +26,24 @@ public:
     // sources' slopes from before it (transient_support.hpp), their values
     // (continuous) at the corner itself.
     void read_derivatives_at(std::optional<double> at);
+    // The same for the values too: a restart at a corner where a source
+    // jumps (a PWL step, a TRRANDOM draw) starts from the value after it.
+    void read_values_and_derivatives_at(std::optional<double> at);
 
 private:
     std::span<const double> at_order(double t, const DelayedSignals* history, int order);
+    void read_order(double t, const DelayedSignals* history, int order, std::span<double> out);
+    std::vector<double> slope_;
     const MnaSystem& system_;
     const TransientForm& form_;
     std::vector<std::vector<double>> by_order_;
     std::vector<bool> filled_;
     double filled_t_ = 0;
     std::optional<double> derivatives_at_;
+    bool values_too_ = false;
+    [[nodiscard]] double reading_time(double t, int order) const {
+        return derivatives_at_ && (order > 0 || values_too_) ? *derivatives_at_ : t;
+    }
     const DelayedSignals* filled_history_ = nullptr;
 };
 

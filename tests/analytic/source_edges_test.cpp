@@ -202,5 +202,40 @@ L3 4 3 0.8181
     EXPECT_LT(err, 1e-4);  // 7.1e-7 measured
 }
 
+// A PWL with two points at one time is a step (ngspice reads it so, with a
+// warning). Into an RC, a voltage step and a current step each give
+// y = Y (1 - exp(-(t - 1 ms)/tau)) after it. The restart at the corner must
+// start from the value after the step: read at the corner itself, the source
+// row disagreed with the source just after it and the first step failed its
+// error test down to hmin.
+TEST(AnalyticEdges, PwlStepIntoRc_MatchesClosedForm) {
+    Table table = simulate(R"(steps from PWL sources into RC
+V1 a 0 PWL(0 0 1m 0 1m 1 5m 1)
+R1 a b 1k
+C1 b 0 1u
+I1 0 c PWL(0 0 1m 0 1m 2m 5m 2m)
+R2 c 0 1k
+C2 c 0 0.5u
+.tran 10u 4m
+.print tran v(a) v(b) v(c)
+.end
+)");
+    ASSERT_EQ(table.rows.size(), 401u);
+    std::vector<double> exact_a, exact_b, exact_c;
+    for (double t : table.values("time")) {
+        const bool after = t > 1e-3 * (1 + 1e-12);
+        exact_a.push_back(after ? 1.0 : 0.0);
+        exact_b.push_back(after ? -std::expm1(-(t - 1e-3) / 1e-3) : 0.0);
+        exact_c.push_back(after ? -2.0 * std::expm1(-(t - 1e-3) / 0.5e-3) : 0.0);
+    }
+    const double err_a = max_abs_difference(table.values("v(a)"), exact_a);
+    const double err_b = max_abs_difference(table.values("v(b)"), exact_b);
+    const double err_c = max_abs_difference(table.values("v(c)"), exact_c) / 2.0;
+    std::printf("[ accuracy ] PWL steps into RC: v(a) %.3g, v(b) %.3g, v(c) %.3g of peak\n", err_a, err_b, err_c);
+    EXPECT_LT(err_a, 1e-6);
+    EXPECT_LT(err_b, 1e-4);
+    EXPECT_LT(err_c, 1e-4);
+}
+
 }  // namespace
 }  // namespace gravelsim
