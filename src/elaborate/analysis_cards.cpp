@@ -41,6 +41,8 @@ void Elaborator::read_timing(const netlist::Scope& top) {
     for (const auto& statement : top.statements) {
         const auto* card = std::get_if<netlist::DotCard>(&statement);
         if (card != nullptr && card->command == "tran") read_tran(*card);
+        if (card != nullptr && (card->command == "options" || card->command == "option" || card->command == "opt"))
+            read_seed(*card);
     }
     if (circuit_->analysis.tran) timing_ = TranTiming{circuit_->analysis.tran->tstep, circuit_->analysis.tran->tstop};
 }
@@ -333,6 +335,20 @@ void Elaborator::read_ac(const netlist::DotCard& card) {
     circuit_->analysis.ac = ac;
 }
 
+// The noise sources' seed comes before the elements that draw from it.
+void Elaborator::read_seed(const netlist::DotCard& card) {
+    for (const auto& item : card.items) {
+        if (item.kind != netlist::Item::Kind::assignment || to_lower(item.name) != "seed") continue;
+        auto v = evaluate_value(item.value, globals_, diags_);
+        if (!v) continue;
+        if (*v < 0 || *v != std::floor(*v) || *v > 9007199254740992.0) {
+            diags_.error(item.value.loc, "option 'seed' must be a whole number from 0 to 2^53");
+            continue;
+        }
+        noise_seed_ = static_cast<std::uint64_t>(*v);
+    }
+}
+
 void Elaborator::read_options(const netlist::DotCard& card) {
     SolverOptions& o = circuit_->analysis.options;
     for (const auto& item : card.items) {
@@ -350,6 +366,7 @@ void Elaborator::read_options(const netlist::DotCard& card) {
             else diags_.error(item.value.loc, fmt::format("solver must be dense, klu or auto, not '{}'", item.value.text));
             continue;
         }
+        if (key == "seed") continue;  // read_seed, before the elements
         if (key == "wavelength") {
             auto v = evaluate_value(item.value, globals_, diags_, false, "m");
             if (v && *v > 0) wavelength_ = *v;

@@ -38,6 +38,7 @@ public:
     Circuit& circuit() override { return *circuit_; }
     Diagnostics& diags() override { return diags_; }
     [[nodiscard]] const TranTiming& timing() const override { return timing_; }
+    [[nodiscard]] std::uint64_t noise_seed() const override { return noise_seed_; }
 
 private:
     void read_parameters(const netlist::Scope& scope, ParamScope& params, bool top_level);
@@ -69,6 +70,7 @@ private:
     AcProbePtr read_ac_signal(const std::string& function, SourceLoc name_loc, SourceLoc loc,
                               const std::vector<netlist::Value>& args);
     void read_options(const netlist::DotCard& card);
+    void read_seed(const netlist::DotCard& card);
     void check_output_rows();
     void check_ac_rows();
     void read_initial_conditions(const netlist::DotCard& card);
@@ -87,6 +89,7 @@ private:
     std::unique_ptr<Circuit> circuit_;
     ParamScope globals_;
     TranTiming timing_;
+    std::uint64_t noise_seed_ = 1;
     Frame* frame_ = nullptr;
     std::vector<const netlist::SubcktDef*> active_;  // instance stack, for recursion detection
     std::vector<bool> override_used_;

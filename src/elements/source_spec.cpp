@@ -7,7 +7,7 @@
 namespace gravelsim::elements {
 namespace {
 
-constexpr const char* source_functions[] = {"sin", "pulse", "pwl", "exp", "sffm"};
+constexpr const char* source_functions[] = {"sin", "pulse", "pwl", "exp", "sffm", "trnoise", "trrandom"};
 
 bool is_source_function(std::string_view word) {
     for (const char* f : source_functions)
@@ -18,7 +18,7 @@ bool is_source_function(std::string_view word) {
 // The function's arguments, numbers as written (the call's, or the values
 // after a bare function name).
 std::optional<WaveformPtr> make_function(CardReader& reader, const std::string& kind, const std::vector<double>& args,
-                                         SourceLoc loc, PwlTiming pwl_timing) {
+                                         SourceLoc loc, PwlTiming pwl_timing, double dc) {
     std::string problem = check_waveform_args(kind, args);
     if (!problem.empty()) {
         // The arguments may come from instance parameters: name the instance path.
@@ -31,6 +31,10 @@ std::optional<WaveformPtr> make_function(CardReader& reader, const std::string& 
         if (kind == "pulse") return make_pulse(args, timing);
         if (kind == "exp") return make_exp(args, timing);
         if (kind == "sffm") return make_sffm(args, timing);
+        if (kind == "trnoise" || kind == "trrandom") {
+            const NoiseStream stream{reader.context().noise_seed(), reader.context().qualified(reader.name())};
+            return kind == "trnoise" ? make_trnoise(args, timing, stream, dc) : make_trrandom(args, timing, stream, dc);
+        }
         return make_pwl(args, pwl_timing);
     } catch (const std::invalid_argument& e) {
         reader.error(loc, fmt::format("{}: {}", reader.context().qualified(reader.name()), e.what()));
@@ -165,7 +169,7 @@ std::optional<SourceSpec> read_source_spec(CardReader& reader, bool spice_suffix
     if (function && ok) {
         auto args = evaluate_all(reader, function->args, spice_suffixes);
         if (!args) return std::nullopt;
-        auto w = make_function(reader, function->kind, *args, function->loc, pwl_timing);
+        auto w = make_function(reader, function->kind, *args, function->loc, pwl_timing, spec.dc);
         if (!w) return std::nullopt;
         spec.transient = *w;
     }

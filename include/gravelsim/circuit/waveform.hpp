@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,6 +45,13 @@ struct TranTiming {
     double tstop = 0;
 };
 
+// Where a noise source's draws come from: `.options seed=` (1 if not given)
+// and the source's qualified name, so each source has its own stream.
+struct NoiseStream {
+    std::uint64_t seed = 1;
+    std::string source;
+};
+
 // The make_* functions throw std::invalid_argument carrying the
 // check_waveform_args message when the arguments are malformed.
 WaveformPtr make_dc(double value);
@@ -67,9 +75,18 @@ WaveformPtr make_exp(const std::vector<double>& args, const TranTiming& timing);
 // SFFM(VO VA [FC [MDI [FS [PHASEC [PHASES]]]]]), FC and FS defaulting to 1/tstop.
 WaveformPtr make_sffm(const std::vector<double>& args, const TranTiming& timing);
 std::string check_exp_args(const std::vector<double>& args);
+// TRNOISE(NA NT [NALPHA NAMP [RTSAM RTSCAPT RTSEMT]]), white noise only, and
+// TRRANDOM(TYPE TS [TD [PARAM1 [PARAM2]]]), both added to `offset` (the
+// source's DC value, as ngspice adds it) (noise_waveforms.cpp).
+WaveformPtr make_trnoise(const std::vector<double>& args, const TranTiming& timing, const NoiseStream& stream,
+                         double offset);
+WaveformPtr make_trrandom(const std::vector<double>& args, const TranTiming& timing, const NoiseStream& stream,
+                          double offset);
+std::string check_trnoise_args(const std::vector<double>& args);
+std::string check_trrandom_args(const std::vector<double>& args);
 std::string check_sffm_args(const std::vector<double>& args);
 
-// Checks the argument list of a waveform kind ("sin", "pulse", "pwl", "exp", "sffm");
+// Checks the argument list of a waveform kind ("sin", "pulse", "pwl", "exp", "sffm", "trnoise", "trrandom");
 // returns an empty string if fine, else a message naming the problem.
 std::string check_waveform_args(const std::string& kind, const std::vector<double>& args);
 

@@ -39,6 +39,8 @@ public:
     virtual Circuit& circuit() = 0;
     virtual Diagnostics& diags() = 0;
     [[nodiscard]] virtual const TranTiming& timing() const = 0;
+    // `.options seed=`, read before the elements (1 if not given).
+    [[nodiscard]] virtual std::uint64_t noise_seed() const = 0;
 };
 
 // Walks the items of one element card: positional values in order, then
