@@ -17,6 +17,7 @@ bool DeviceModel::was_given(std::string_view parameter) const {
 
 const std::vector<ModelType>& model_types() {
     constexpr double none = std::numeric_limits<double>::infinity();
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();  // "not given": no default
     static const std::vector<ModelType> types = {
         {"d",
          "junction diode (ngspice level 1)",
@@ -43,6 +44,46 @@ const std::vector<ModelType>& model_types() {
              {"VH", 0.0, "hysteresis half-width (V)"},
              {"RON", 1.0, "on resistance (ohm)"},
              {"ROFF", 1e12, "off resistance (ohm), 1/GMIN by default"},
+         },
+         {}},
+        // R, C and L models (ngspice's): a default value, the geometric forms
+        // and the temperature coefficients (gravelsim runs at 27 C).
+        {"r",
+         "resistor",
+         {
+             {"R", nan, "default resistance (ohm)", {"RES"}},
+             {"RSH", nan, "sheet resistance (ohm/square): R = RSH (L - 2 SHORT) / (W - 2 NARROW)"},
+             {"NARROW", 0.0, "narrowing of the width on each side (m)"},
+             {"SHORT", 0.0, "shortening of the length on each end (m)"},
+             {"DEFW", 1e-6, "default width (m)"},
+             {"TC1", 0.0, "first-order temperature coefficient (1/K)"},
+             {"TC2", 0.0, "second-order temperature coefficient (1/K^2)"},
+             {"TCE", 0.0, "exponential temperature coefficient (%/K)"},
+             {"TNOM", 27.0, "temperature of the nominal values (C)"},
+         },
+         {"KF", "AF", "LF", "WF", "EF", "BV_MAX", "NOISY"}},
+        {"c",
+         "capacitor",
+         {
+             {"CAP", nan, "default capacitance (F)"},
+             {"CJ", nan, "junction bottom capacitance (F/m^2): C = CJ (L - SHORT)(W - NARROW) + 2 CJSW (L - SHORT + W - NARROW)"},
+             {"CJSW", 0.0, "junction sidewall capacitance (F/m)"},
+             {"DEFW", 1e-6, "default width (m)"},
+             {"DEFL", nan, "default length (m)"},
+             {"NARROW", 0.0, "narrowing of the width (m)"},
+             {"SHORT", 0.0, "shortening of the length (m)"},
+             {"TC1", 0.0, "first-order temperature coefficient (1/K)"},
+             {"TC2", 0.0, "second-order temperature coefficient (1/K^2)"},
+             {"TNOM", 27.0, "temperature of the nominal values (C)"},
+         },
+         {"BV_MAX"}},
+        {"l",
+         "inductor",
+         {
+             {"IND", nan, "default inductance (H)"},
+             {"TC1", 0.0, "first-order temperature coefficient (1/K)"},
+             {"TC2", 0.0, "second-order temperature coefficient (1/K^2)"},
+             {"TNOM", 27.0, "temperature of the nominal values (C)"},
          },
          {}},
     };

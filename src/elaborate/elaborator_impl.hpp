@@ -33,6 +33,7 @@ public:
     expr::Binder& parameters() override { return *frame_->params; }
     RoadProfilePtr road(const netlist::Value& name) override;
     DeviceModelPtr model(const netlist::Value& name, std::string_view type, std::string_view element_kind) override;
+    [[nodiscard]] bool has_model(std::string_view name) const override;
     [[nodiscard]] std::string qualified(std::string_view local_name) const override;
     [[nodiscard]] std::string file_path(const netlist::Value& written) const override;
     Circuit& circuit() override { return *circuit_; }

@@ -130,10 +130,24 @@ void Elaborator::read_model(const netlist::DotCard& card, std::unordered_map<std
             bool ignored = false;
             for (auto name : type->ignored) ignored = ignored || iequals(name, a.name);
             if (ignored) {
-                diags_.warning(a.name_loc, fmt::format("{}: model parameter '{}' is not modelled by gravelsim (the "
-                                                       "run is at TNOM, without noise or sidewall terms); ignored",
-                                                       model.name, a.name));
+                const char* why = model.type == "d" ? "the run is at TNOM, without noise or sidewall terms"
+                                                    : "noise and breakdown limits are not modelled";
+                diags_.warning(a.name_loc, fmt::format("{}: model parameter '{}' is not modelled by gravelsim ({}); "
+                                                       "ignored",
+                                                       model.name, a.name, why));
                 continue;
+            }
+            if (model.type == "l") {
+                bool geometry = false;
+                for (const char* g : {"NT", "CSECT", "LENGTH", "DIA", "MU"}) geometry = geometry || iequals(g, a.name);
+                if (geometry) {
+                    diags_.error(a.name_loc, fmt::format("{}: an inductance from the coil's geometry (NT, CSECT, "
+                                                         "LENGTH, DIA, MU) is not supported; give IND= or the "
+                                                         "inductance on the element",
+                                                         model.name));
+                    clean = false;
+                    continue;
+                }
             }
             diags_.error(a.name_loc, fmt::format("{}: unknown {} model parameter '{}'{}", model.name,
                                                  to_upper(std::string(type->key)), a.name, did_you_mean(a.name, known)));
@@ -186,6 +200,13 @@ bool Elaborator::check_model(const DeviceModel& model, const netlist::DotCard& c
     return true;
 }
 
+bool Elaborator::has_model(std::string_view written) const {
+    const std::string name = to_lower(std::string(written));
+    for (const Frame* f = frame_; f != nullptr; f = f->parent)
+        if (f->models.count(name) != 0) return true;
+    return models_.count(name) != 0;
+}
+
 DeviceModelPtr Elaborator::model(const netlist::Value& written, std::string_view type, std::string_view element_kind) {
     const std::string name = to_lower(written.text);
     // The innermost subcircuit's own models first, then the enclosing ones, then the top level's.
@@ -194,7 +215,7 @@ DeviceModelPtr Elaborator::model(const netlist::Value& written, std::string_view
         auto local = f->models.find(name);
         if (local != f->models.end()) {
             if (local->second->type != type) {
-                diags_.error(written.loc, fmt::format("model '{}' is a {} model; a {} needs a {} model", written.text,
+                diags_.error(written.loc, fmt::format("model '{}' is a {} model; a {} needs a model of type {}", written.text,
                                                       to_upper(local->second->type), element_kind,
                                                       to_upper(std::string(type))));
                 return nullptr;
@@ -216,7 +237,7 @@ DeviceModelPtr Elaborator::model(const netlist::Value& written, std::string_view
         return nullptr;
     }
     if (it->second->type != type) {
-        diags_.error(written.loc, fmt::format("model '{}' is a {} model; a {} needs a {} model", written.text,
+        diags_.error(written.loc, fmt::format("model '{}' is a {} model; a {} needs a model of type {}", written.text,
                                               to_upper(it->second->type), element_kind, to_upper(std::string(type))));
         return nullptr;
     }

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "builders.hpp"
+#include "passive_value.hpp"
 
 namespace gravelsim::elements {
 namespace {
@@ -86,44 +87,6 @@ private:
     const char* kind_;
 };
 
-struct TwoTerminal {
-    Unknown a, b;
-    double value;
-};
-
-// How ngspice's instance multiplier m= (m devices in parallel) scales a value.
-enum class Multiplies { value, inverse };
-
-// R/C/L n+ n- value, or the value as a keyword (R=1k, C=1u, L=1m), then
-// ngspice's scale= (times the value) and m= (parallel devices).
-std::optional<TwoTerminal> read_two_terminal(CardReader& reader, std::string_view quantity, const char* keyword,
-                                             Multiplies by_m) {
-    auto a = reader.next_node("positive node");
-    auto b = reader.next_node("negative node");
-    std::optional<double> value;
-    const netlist::Item* next = reader.peek();
-    if (next == nullptr && reader.find_option(keyword) != nullptr) {
-        value = reader.option(keyword);
-        if (!value) return std::nullopt;
-    } else {
-        value = reader.next_number(quantity);
-    }
-    for (const char* factor : {"scale", "m"}) {
-        if (reader.find_option(factor) == nullptr) continue;
-        auto f = reader.option(factor);
-        if (!f) return std::nullopt;
-        if (!(*f > 0) || !std::isfinite(*f)) {
-            reader.error(reader.find_option(factor)->value.loc,
-                         fmt::format("{}: {}= must be positive, got {}", reader.context().qualified(reader.name()),
-                                     factor, *f));
-            return std::nullopt;
-        }
-        if (value) *value = std::string_view(factor) == "m" && by_m == Multiplies::inverse ? *value / *f : *value * *f;
-    }
-    if (!a || !b || !value) return std::nullopt;
-    return TwoTerminal{*a, *b, *value};
-}
-
 bool check_nonzero(CardReader& reader, double value, std::string_view quantity) {
     if (value != 0.0) return true;
     // The value may come from an instance parameter: name the instance path.
@@ -150,7 +113,7 @@ std::unique_ptr<Element> make_inductor(std::string name, SourceLoc loc, Unknown 
 }
 
 std::unique_ptr<Element> build_resistor(CardReader& reader) {
-    auto t = read_two_terminal(reader, "resistance", "r", Multiplies::inverse);
+    auto t = read_two_terminal(reader, PassiveKind::resistor);
     if (const netlist::Item* ac = reader.find_option("ac")) {
         reader.error(ac->name_loc, fmt::format("{}: ac= (a resistance for .ac alone) is not supported; the .ac "
                                                "analysis uses the resistance itself",
@@ -158,7 +121,7 @@ std::unique_ptr<Element> build_resistor(CardReader& reader) {
         reader.option_text("ac");
         return nullptr;
     }
-    bool clean = reader.finish({"r", "m", "scale"});
+    bool clean = reader.finish(passive_options(PassiveKind::resistor));
     if (!t || !clean || !check_nonzero(reader, t->value, "resistance")) return nullptr;
     if (!std::isfinite(1.0 / t->value)) {
         reader.error(reader.loc(), fmt::format("{}: resistance {} is too small: its conductance overflows",
@@ -170,17 +133,21 @@ std::unique_ptr<Element> build_resistor(CardReader& reader) {
 }
 
 std::unique_ptr<Element> build_capacitor(CardReader& reader) {
-    auto t = read_two_terminal(reader, "capacitance", "c", Multiplies::value);
+    auto t = read_two_terminal(reader, PassiveKind::capacitor);
     auto ic = reader.option("ic");
-    bool clean = reader.finish({"c", "ic", "m", "scale"});
+    std::vector<std::string> known = passive_options(PassiveKind::capacitor);
+    known.emplace_back("ic");
+    bool clean = reader.finish(known);
     if (!t || !clean || !check_nonzero(reader, t->value, "capacitance")) return nullptr;
     return make_capacitor(reader.context().qualified(reader.name()), reader.loc(), t->a, t->b, t->value, ic, "capacitor");
 }
 
 std::unique_ptr<Element> build_inductor(CardReader& reader) {
-    auto t = read_two_terminal(reader, "inductance", "l", Multiplies::inverse);
+    auto t = read_two_terminal(reader, PassiveKind::inductor);
     auto ic = reader.option("ic");
-    bool clean = reader.finish({"l", "ic", "m", "scale"});
+    std::vector<std::string> known = passive_options(PassiveKind::inductor);
+    known.emplace_back("ic");
+    bool clean = reader.finish(known);
     if (!t || !clean || !check_nonzero(reader, t->value, "inductance")) return nullptr;
     std::string name = reader.context().qualified(reader.name());
     Unknown k = reader.context().circuit().add_branch("i(" + name + ")");

@@ -174,7 +174,7 @@ TEST(ElementErrors, CallWhereValueExpected_PointsAtTheCall) {
 TEST(ElementErrors, LeftoverItemsAndParameters_AreReportedEach) {
     auto e = elaborate_text("t\nR1 a 0 1k 2k\nR2 a 0 1k tc=2\nC1 a 0 1u ic=0 foo=1\n.tran 1u 1m\n");
     EXPECT_TRUE(error_at(*e, "r1: unexpected item '2k'", 2, 11));
-    EXPECT_TRUE(error_at(*e, "r2: unexpected parameter 'tc'", 3, 11));
+    EXPECT_TRUE(error_at(*e, "r2: unexpected parameter 'tc' (did you mean 'tc1'?)", 3, 11));
     EXPECT_TRUE(error_at(*e, "c1: unexpected parameter 'foo'", 4, 16));
     EXPECT_EQ(e->diags.error_count(), 3u) << e->messages();
 }

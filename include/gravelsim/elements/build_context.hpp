@@ -32,6 +32,8 @@ public:
     // A .model of `type` ("d", "sw"); reports an unknown name or another
     // type, naming `element_kind` ("diode") in the message.
     virtual DeviceModelPtr model(const netlist::Value& name, std::string_view type, std::string_view element_kind) = 0;
+    // Whether a .model of that name (any type) is visible here; reports nothing.
+    [[nodiscard]] virtual bool has_model(std::string_view name) const = 0;
     // The flattened, lower-case name of a name written on the card ("x1.r1").
     [[nodiscard]] virtual std::string qualified(std::string_view local_name) const = 0;
     // A file named on the card, relative to the netlist that names it.
