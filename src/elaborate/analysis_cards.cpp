@@ -454,6 +454,10 @@ void Elaborator::check_ac_rows() {
                                      rows, limit));
 }
 
+// At the top level or inside a subcircuit instance (after its expansion):
+// nodes are the frame's, values are evaluated with its parameters. A later
+// card for the same node replaces the earlier one, so the top level's win
+// over a subcircuit's, as in ngspice.
 void Elaborator::read_initial_conditions(const netlist::DotCard& card) {
     const std::string command = "." + card.command;
     auto& into = card.command == "nodeset" ? circuit_->analysis.nodesets : circuit_->analysis.initial_conditions;
@@ -464,18 +468,24 @@ void Elaborator::read_initial_conditions(const netlist::DotCard& card) {
             continue;
         }
         std::string name = to_lower(item.args[0].text);
-        auto node = circuit_->find_node(name);
+        auto node = find_node_here(name);
         if (!node) {
-            diags_.error(item.args[0].loc, fmt::format("{} names unknown node '{}'{}", command, item.args[0].text,
-                                                       did_you_mean(name, circuit_->node_names())));
+            const std::string& prefix = frame_->prefix;
+            const std::string where =
+                prefix.empty() ? std::string() : fmt::format(" in instance {}", prefix.substr(0, prefix.size() - 1));
+            diags_.error(item.args[0].loc, fmt::format("{} names unknown node '{}'{}{}", command, item.args[0].text,
+                                                       where, did_you_mean(prefix + name, circuit_->node_names())));
             continue;
         }
         if (*node == ground) {
             diags_.error(item.args[0].loc, fmt::format("{} cannot set the ground node", command));
             continue;
         }
-        auto v = evaluate_value(item.value, globals_, diags_);
-        if (v) into.push_back({*node, *v, item.loc});
+        auto v = evaluate_value(item.value, *frame_->params, diags_);
+        if (!v) continue;
+        auto same = std::find_if(into.begin(), into.end(), [&](const NodeInitialCondition& c) { return c.node == *node; });
+        if (same != into.end()) *same = {*node, *v, item.loc};
+        else into.push_back({*node, *v, item.loc});
     }
 }
 

@@ -321,13 +321,15 @@ void Elaborator::expand_instance(const netlist::ElementCard& card) {
         const auto* dot = std::get_if<netlist::DotCard>(&statement);
         if (dot != nullptr && dot->command == "model") read_model(*dot, inner.models, params);
     }
+    std::vector<const netlist::DotCard*> starting_values;  // .ic and .nodeset, read once the nodes exist
     for (const auto& statement : def->body.statements) {
         const auto* dot = std::get_if<netlist::DotCard>(&statement);
-        if (dot != nullptr && dot->command != "param" && dot->command != "func" && dot->command != "model") {
-            diags_.error(dot->loc, fmt::format("'.{}' is not allowed inside a subcircuit", dot->command));
-        }
+        if (dot == nullptr || dot->command == "param" || dot->command == "func" || dot->command == "model") continue;
+        if (dot->command == "ic" || dot->command == "nodeset") starting_values.push_back(dot);
+        else diags_.error(dot->loc, fmt::format("'.{}' is not allowed inside a subcircuit", dot->command));
     }
     expand(def->body);
+    for (const netlist::DotCard* dot : starting_values) read_initial_conditions(*dot);
     active_.pop_back();
     frame_ = outer;
 }
@@ -350,6 +352,12 @@ std::vector<std::string> Elaborator::visible_subckt_names() const {
     for (const netlist::Scope* scope : frame_->definitions)
         for (const auto& def : scope->subckts) names.push_back(to_lower(def->name));
     return names;
+}
+
+std::optional<Unknown> Elaborator::find_node_here(const std::string& lower_name) const {
+    if (Circuit::is_ground_name(lower_name)) return ground;
+    if (auto port = frame_->ports.find(lower_name); port != frame_->ports.end()) return port->second;
+    return circuit_->find_node(frame_->prefix + lower_name);
 }
 
 Unknown Elaborator::node(const netlist::Value& written) {

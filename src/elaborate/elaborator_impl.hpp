@@ -27,6 +27,8 @@ public:
     // `scope` (the netlist's top level) gives up each element card's items once built.
     void release_after_building(netlist::Scope& scope) { releasable_ = &scope; }
 
+    // A node of the current frame (a port, or prefix + name) if it exists; creates nothing.
+    [[nodiscard]] std::optional<Unknown> find_node_here(const std::string& lower_name) const;
     Unknown node(const netlist::Value& written) override;
     std::optional<double> evaluate(const netlist::Value& written, bool spice_suffixes = true,
                                    std::string_view si_unit = {}) override;

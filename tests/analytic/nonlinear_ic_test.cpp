@@ -126,5 +126,42 @@ TEST(NonlinearInitialConditions, Nodeset_ChoosesTheOperatingPointBesideIt) {
     EXPECT_NEAR(bistable_operating_point(".nodeset v(1)=0.3"), 0.0, 1e-12);
 }
 
+// A .nodeset inside a subcircuit holds in each instance, on the instance's
+// own node (a port here), with its parameters; the top level's .nodeset on
+// the same node replaces it, as in ngspice (which settles the same roots).
+TEST(NonlinearInitialConditions, NodesetInsideSubcircuit_AppliesPerInstanceTopLevelWins) {
+    auto e = test_support::elaborate_text(R"(bistable cells
+.subckt cell a inner guess=0.9
+B1 a 0 I={v(a)*v(a)*v(a) - v(a)}
+R1 a 0 1G
+R2 a inner 1k
+R3 inner 0 1G
+.nodeset v(a)={guess}
+.ends
+X1 n1 m1 cell
+X2 n2 m2 cell guess=-0.8
+X3 n3 m3 cell
+.nodeset v(n3)=-0.9
+.op
+.end
+)");
+    ASSERT_FALSE(e->diags.has_errors()) << e->messages();
+    MnaSystem system(*e->circuit);
+    const std::vector<double> x = solve_operating_point(system, {}, 0.0);
+    auto v = [&](const char* node) { return x[static_cast<std::size_t>(*e->circuit->find_node(node))]; };
+    // Each cell: v^3 - v + v/1G + v/(1k + 1G) = 0.
+    const double root = std::sqrt(1.0 - 1e-9 - 1.0 / (1e3 + 1e9));
+    EXPECT_NEAR(v("n1"), root, 1e-12);
+    EXPECT_NEAR(v("n2"), -root, 1e-12);
+    EXPECT_NEAR(v("n3"), -root, 1e-12);
+}
+
+TEST(NonlinearInitialConditions, NodesetInsideSubcircuit_UnknownNodeNamesTheInstancePath) {
+    auto e = test_support::elaborate_text(
+        "cells\n.subckt cell a\nR1 a 0 1k\n.nodeset v(b)=1\n.ends\nX1 n1 cell\nV1 n1 0 1\n.op\n.end\n");
+    EXPECT_TRUE(e->diags.has_errors());
+    EXPECT_NE(e->messages().find("4:12: error: .nodeset names unknown node 'b' in instance x1"), std::string::npos) << e->messages();
+}
+
 }  // namespace
 }  // namespace gravelsim
