@@ -13,20 +13,27 @@ void SourceTerms::mna(double t, const DelayedSignals* history, int order, std::s
     system_.sources(ctx, out);
 }
 
-// Values read after a corner are taken back to the corner along their slope
-// there: a jump's value after it, and elsewhere the value at the corner to
-// O(delta^2) (read at the shifted time itself, a continuous source was off by
-// slope * delta, which an inductor at rest beside it took for a real voltage:
-// difftest corner_slope_rlc_at_rest).
+// Values read after a corner: where a source jumps there, its value after
+// the jump, taken back to the corner along its slope; where it is continuous,
+// its value at the corner itself, exactly as without the shift (read at the
+// shifted time a continuous source was off by slope * delta, which an
+// inductor at rest beside it took for a real voltage, difftest
+// corner_slope_rlc_at_rest; and the O(delta^3) left by the slope correction
+// of a SIN starting at its delay was taken for a jump of the charge beside it).
 void SourceTerms::read_order(double t, const DelayedSignals* history, int order, std::span<double> out) {
     const double at = reading_time(t, order);
     mna(at, history, order, out);
     if (order != 0 || at == t) return;
     slope_.resize(out.size());
+    at_corner_.resize(out.size());
     mna(at, history, 1, slope_);
+    mna(t, history, 0, at_corner_);
     for (std::size_t i = 0; i < out.size(); ++i) {
         const double back = (at - t) * slope_[i];
-        if (std::isfinite(back)) out[i] -= back;
+        const double after = out[i] - back;
+        const double scale = std::abs(at_corner_[i]) + std::abs(out[i]) + std::abs(back);
+        const bool jumps = std::isfinite(back) && std::abs(after - at_corner_[i]) > 1e-6 * scale;
+        out[i] = jumps ? after : at_corner_[i];
     }
 }
 

@@ -33,7 +33,7 @@ public:
 private:
     std::span<const double> at_order(double t, const DelayedSignals* history, int order);
     void read_order(double t, const DelayedSignals* history, int order, std::span<double> out);
-    std::vector<double> slope_;
+    std::vector<double> slope_, at_corner_;
     const MnaSystem& system_;
     const TransientForm& form_;
     std::vector<std::vector<double>> by_order_;

@@ -326,10 +326,11 @@ std::string check_waveform_args(const std::string& kind, const std::vector<doubl
     if (iequals(kind, "pwl")) return check_pwl(args);
     if (iequals(kind, "exp")) return check_exp_args(args);
     if (iequals(kind, "sffm")) return check_sffm_args(args);
+    if (iequals(kind, "am")) return check_am_args(args);
     if (iequals(kind, "trnoise")) return check_trnoise_args(args);
     if (iequals(kind, "trrandom")) return check_trrandom_args(args);
     return "unknown waveform '" + kind + "'" +
-           did_you_mean(kind, {"sin", "pulse", "pwl", "exp", "sffm", "trnoise", "trrandom"});
+           did_you_mean(kind, {"sin", "pulse", "pwl", "exp", "sffm", "am", "trnoise", "trrandom"});
 }
 
 }  // namespace gravelsim

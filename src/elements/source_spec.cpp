@@ -7,7 +7,7 @@
 namespace gravelsim::elements {
 namespace {
 
-constexpr const char* source_functions[] = {"sin", "pulse", "pwl", "exp", "sffm", "trnoise", "trrandom"};
+constexpr const char* source_functions[] = {"sin", "pulse", "pwl", "exp", "sffm", "am", "trnoise", "trrandom"};
 
 bool is_source_function(std::string_view word) {
     for (const char* f : source_functions)
@@ -31,6 +31,14 @@ std::optional<WaveformPtr> make_function(CardReader& reader, const std::string& 
         if (kind == "pulse") return make_pulse(args, timing);
         if (kind == "exp") return make_exp(args, timing);
         if (kind == "sffm") return make_sffm(args, timing);
+        if (kind == "am") {
+            if (args.size() > 5 && args[5] != 0.0)
+                reader.context().diags().warning(
+                    loc, fmt::format("{}: AM's PHASEC ({}) is ignored, as ngspice 39 ignores it: both the carrier and "
+                                     "the envelope take PHASES (the 7th value)",
+                                     reader.context().qualified(reader.name()), args[5]));
+            return make_am(args);
+        }
         if (kind == "trnoise" || kind == "trrandom") {
             const NoiseStream stream{reader.context().noise_seed(), reader.context().qualified(reader.name())};
             return kind == "trnoise" ? make_trnoise(args, timing, stream, dc) : make_trrandom(args, timing, stream, dc);

@@ -27,6 +27,37 @@ TEST(DcWaveform, IsConstant) {
     EXPECT_EQ(w->describe(), "DC 2.5");
 }
 
+TEST(AmWaveform, ClosedFormAndDerivativesAfterDelay) {
+    // AM(VA VO MF FC TD PHASEC PHASES): ngspice 39 gives both sines PHASES.
+    auto w = make_am({2, 0.5, 1e3, 1e4, 1e-4, 30, 60});
+    const double p = 60 * pi / 180, wm = 2 * pi * 1e3, wc = 2 * pi * 1e4;
+    auto exact = [&](double t) {
+        const double tau = t - 1e-4;
+        return 2 * (0.5 + std::sin(wm * tau + p)) * std::sin(wc * tau + p);
+    };
+    EXPECT_EQ(w->value(0.5e-4), 0.0);
+    EXPECT_EQ(w->value(1e-4), 0.0);
+    for (double t : {1.3e-4, 4.56e-4, 9e-4}) {
+        EXPECT_NEAR(w->value(t), exact(t), 1e-13) << t;
+        // The first derivative in closed form, the next two as its central
+        // differences (their truncation error stays below 1e-5 of them).
+        auto slope = [&](double x) {
+            const double tau = x - 1e-4;
+            return 2 * (wm * std::cos(wm * tau + p) * std::sin(wc * tau + p) +
+                        (0.5 + std::sin(wm * tau + p)) * wc * std::cos(wc * tau + p));
+        };
+        const double h = 1e-8;
+        const double d2 = (slope(t + h) - slope(t - h)) / (2 * h);
+        const double d3 = (slope(t + h) - 2 * slope(t) + slope(t - h)) / (h * h);
+        EXPECT_NEAR(w->derivative(t), slope(t), 1e-12 * std::abs(wc) * 4) << t;
+        EXPECT_NEAR(w->higher_derivative(t, 2), d2, 1e-5 * 2 * wc * wc) << t;
+        EXPECT_NEAR(w->higher_derivative(t, 3), d3, 1e-3 * 2 * wc * wc * wc) << t;
+    }
+    EXPECT_EQ(w->breakpoints(0, 1e-3), std::vector<double>{1e-4});
+    EXPECT_EQ(w->describe(), "AM(2 0.5 1000 10000 0.0001 30 60)");
+    EXPECT_THROW(make_am({2, 0.5, 1e3}), std::invalid_argument);
+}
+
 TEST(SinWaveform, ClosedFormAfterDelay) {
     auto w = make_sin({0.5, 2, 1e3, 1e-3, 100, 30}, timing);
     for (double t : {1.1e-3, 2.345e-3, 7e-3}) {

@@ -75,6 +75,9 @@ WaveformPtr make_exp(const std::vector<double>& args, const TranTiming& timing);
 // SFFM(VO VA [FC [MDI [FS [PHASEC [PHASES]]]]]), FC and FS defaulting to 1/tstop.
 WaveformPtr make_sffm(const std::vector<double>& args, const TranTiming& timing);
 std::string check_exp_args(const std::vector<double>& args);
+// AM(VA VO MF FC [TD [PHASEC [PHASES]]]) as ngspice 39 computes it (am_waveform.cpp).
+WaveformPtr make_am(const std::vector<double>& args);
+std::string check_am_args(const std::vector<double>& args);
 // TRNOISE(NA NT [NALPHA NAMP [RTSAM RTSCAPT RTSEMT]]), white noise only, and
 // TRRANDOM(TYPE TS [TD [PARAM1 [PARAM2]]]), both added to `offset` (the
 // source's DC value, as ngspice adds it) (noise_waveforms.cpp).
@@ -86,7 +89,7 @@ std::string check_trnoise_args(const std::vector<double>& args);
 std::string check_trrandom_args(const std::vector<double>& args);
 std::string check_sffm_args(const std::vector<double>& args);
 
-// Checks the argument list of a waveform kind ("sin", "pulse", "pwl", "exp", "sffm", "trnoise", "trrandom");
+// Checks the argument list of a waveform kind ("sin", "pulse", "pwl", "exp", "sffm", "am", "trnoise", "trrandom");
 // returns an empty string if fine, else a message naming the problem.
 std::string check_waveform_args(const std::string& kind, const std::vector<double>& args);
 
