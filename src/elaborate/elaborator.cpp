@@ -199,7 +199,7 @@ void Elaborator::build_element(const netlist::ElementCard& card) {
         for (const auto& k : element_kinds())
             if (k.keyword) keywords.emplace_back(k.key);
         std::string hint = did_you_mean(first, keywords);
-        diags_.error(card.loc, fmt::format("unknown element type '{}' of '{}'{}; gravelsim knows R C L V I E F G H B D S "
+        diags_.error(card.loc, fmt::format("unknown element type '{}' of '{}'{}; gravelsim knows R C L K V I E F G H B D S "
                                            "and X (subcircuits){}",
                                            card.name.substr(0, 1), card.name, hint,
                                            keywords.empty() ? "" : " and the mechanical keywords"));

@@ -1,4 +1,6 @@
 // E, G, F and H: linear controlled sources.
+#include <cctype>
+
 #include <fmt/format.h>
 
 #include "builders.hpp"
@@ -139,6 +141,30 @@ private:
     Unknown k_;
 };
 
+// ngspice's POLY and TABLE forms stand where the controlling nodes or the
+// controlling source would: said precisely, rather than as a node that is not one.
+bool refuse_unsupported_form(CardReader& reader) {
+    const netlist::Item* next = reader.peek();
+    if (next == nullptr) return false;
+    const bool call = next->kind == netlist::Item::Kind::call;
+    const std::string& word = call ? next->name : next->value.text;
+    const bool poly = call && iequals(word, "poly");
+    const bool table = iequals(word, "table") && (call || !next->value.braced);
+    if (!poly && !table) return false;
+    const char letter = static_cast<char>(std::toupper(static_cast<unsigned char>(reader.name()[0])));
+    const bool voltage_controlled = letter == 'E' || letter == 'G';
+    const std::string instead =
+        poly ? (voltage_controlled ? fmt::format("write the polynomial as {} n+ n- VALUE={{...}}", reader.name())
+                                   : "write the polynomial of i(Vname) as a B source")
+             : "write the table as a B source with pwl(), e.g. V={pwl(v(a), 0, 0, 1, 2)}";
+    reader.error(call ? next->name_loc : next->loc,
+                 fmt::format("{}: the {} form of {} is not supported; {}", reader.name(), poly ? "POLY" : "TABLE",
+                             letter, instead));
+    while (reader.next() != nullptr) {
+    }
+    return true;
+}
+
 struct FourTerminal {
     Unknown a, b, c, d;
     double gain;
@@ -147,6 +173,7 @@ struct FourTerminal {
 std::optional<FourTerminal> read_voltage_controlled(CardReader& reader, std::string_view gain_name) {
     auto a = reader.next_node("positive output node");
     auto b = reader.next_node("negative output node");
+    if (refuse_unsupported_form(reader)) return std::nullopt;
     auto c = reader.next_node("positive controlling node");
     auto d = reader.next_node("negative controlling node");
     auto gain = reader.next_number(gain_name);
@@ -164,6 +191,7 @@ struct CurrentControl {
 std::optional<CurrentControl> read_current_controlled(CardReader& reader, std::string_view gain_name) {
     auto a = reader.next_node("positive output node");
     auto b = reader.next_node("negative output node");
+    if (refuse_unsupported_form(reader)) return std::nullopt;
     const netlist::Value* controller = reader.next_value("controlling source name");
     auto gain = reader.next_number(gain_name);
     if (!a || !b || !controller || !gain) return std::nullopt;

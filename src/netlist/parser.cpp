@@ -124,6 +124,17 @@ Parser::Flow Parser::card(FileContext& ctx, std::span<const Token> tokens, bool 
 }
 
 void Parser::element_card(FileContext& ctx, const Token& first) {
+    // ngspice's `E1 n+ n- TABLE {expr} = (x1, y1) ...` is not an item list at
+    // all: said at TABLE, rather than as a stray '=' and parentheses.
+    const char letter = static_cast<char>(std::toupper(static_cast<unsigned char>(first.text.front())));
+    const ItemGrouper& g = ctx.grouper;
+    if ((letter == 'E' || letter == 'G') && g.size() > 3 && g.token(3).kind == TokenKind::word &&
+        iequals(g.token(3).text, "table")) {
+        diags_->error(g.token(3).loc, fmt::format("{}: the TABLE form of {} is not supported; write the table as a B "
+                                                 "source with pwl(), e.g. V={{pwl(v(a), 0, 0, 1, 2)}}",
+                                                 to_lower(std::string(first.text)), letter));
+        return;
+    }
     ElementCard card;
     // Instance parameters of a subcircuit are .param-style: `X1 a b amp gain = 2 * g0`.
     bool instance = first.text.front() == 'x' || first.text.front() == 'X';

@@ -76,7 +76,7 @@ bool note_follows(const Elaborated& e, std::string_view error, std::string_view 
 TEST(ElementErrors, UnknownElementLetter_NamesLetterAndCard) {
     auto e = elaborate_text("t\nQ1 a b c model\nR1 a 0 1\n.tran 1u 1m\n");
     EXPECT_TRUE(reported(*e, Severity::error,
-                         "unknown element type 'Q' of 'Q1'; gravelsim knows R C L V I E F G H B D S and X (subcircuits)", 2,
+                         "unknown element type 'Q' of 'Q1'; gravelsim knows R C L K V I E F G H B D S and X (subcircuits)", 2,
                          1, "test.cir", Match::prefix));
     EXPECT_EQ(e->diags.error_count(), 1u) << e->messages();
 }
