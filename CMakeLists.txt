@@ -12,6 +12,7 @@ option(GRAVELSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRAVELSIM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (tools/sanitize)" OFF)
 option(GRAVELSIM_FUZZ "Build the libFuzzer target fuzz_netlist, sanitized (clang only; tools/fuzz)" OFF)
 option(GRAVELSIM_WITH_MPI "Spread gravelsim sweep over the ranks of an MPI job (Debian: libopenmpi-dev)" OFF)
+option(GRAVELSIM_PYTHON "Build the Python extension gravelsim._core (pip install . turns it on)" OFF)
 
 # Sanitized builds stop at the first report: a finding must fail the run, not scroll past.
 if(GRAVELSIM_SANITIZE OR GRAVELSIM_FUZZ)
@@ -56,6 +57,19 @@ target_link_libraries(gravelsim_core PUBLIC
 if(GRAVELSIM_WITH_MPI)
   target_link_libraries(gravelsim_core PUBLIC MPI::MPI_CXX)
   target_compile_definitions(gravelsim_core PUBLIC GRAVELSIM_WITH_MPI=1)
+endif()
+
+# The Python package's one binding file over the same library (pyproject.toml,
+# python/gravelsim); the module links the library in.
+if(GRAVELSIM_PYTHON)
+  set_target_properties(gravelsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+                  OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+  find_package(nanobind CONFIG REQUIRED)
+  nanobind_add_module(_core NB_STATIC ${CMAKE_CURRENT_SOURCE_DIR}/python/_core.cpp)
+  target_link_libraries(_core PRIVATE gravelsim_core)
+  install(TARGETS _core LIBRARY DESTINATION gravelsim)
 endif()
 
 file(GLOB_RECURSE GRAVELSIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)

@@ -43,7 +43,7 @@ private:
 // Without .print tran, every node voltage and branch current is written.
 class AcCsvSink final : public AcSink {
 public:
-    AcCsvSink(const Circuit& circuit, std::optional<double> wavelength, CsvWriter& writer,
+    AcCsvSink(const Circuit& circuit, std::optional<double> wavelength, TableWriter& writer,
               AcMeasurementRecorder& measurements)
         : circuit_(circuit), wavelength_(wavelength), writer_(writer), measurements_(measurements) {}
     void row(double f, std::span<const std::complex<double>> x) override {
@@ -58,7 +58,7 @@ public:
 private:
     const Circuit& circuit_;
     std::optional<double> wavelength_;
-    CsvWriter& writer_;
+    TableWriter& writer_;
     AcMeasurementRecorder& measurements_;
     std::vector<double> values_;
 };
@@ -78,7 +78,7 @@ std::string node_name(const Circuit& circuit, Unknown u) {
 
 }  // namespace
 
-void write_operating_point(const MnaSystem& system, CsvWriter& writer, const RunReport& report) {
+void write_operating_point(const MnaSystem& system, TableWriter& writer, const RunReport& report) {
     const Circuit& circuit = system.circuit();
     HeldOperatingPoint op = solve_held_operating_point(system, circuit.analysis.initial_conditions, 0.0);
     if (report.messages != nullptr)
@@ -99,7 +99,7 @@ void write_operating_point(const MnaSystem& system, CsvWriter& writer, const Run
     }
 }
 
-std::vector<double> write_transient(Circuit& circuit, const MnaSystem& system, CsvWriter* writer,
+std::vector<double> write_transient(Circuit& circuit, const MnaSystem& system, TableWriter* writer,
                                     const RunReport& report, const StopRequest* stop) {
     MeasurementRecorder measurements(circuit.measurements);
     std::optional<PipelinedCsvWriter> pipeline;
@@ -144,7 +144,7 @@ std::vector<double> write_transient(Circuit& circuit, const MnaSystem& system, C
 }
 
 void write_measurements(const Circuit& circuit, const std::vector<double>& tran_results,
-                        const std::vector<double>& ac_results, CsvWriter* writer, const RunReport& report) {
+                        const std::vector<double>& ac_results, TableWriter* writer, const RunReport& report) {
     if (writer != nullptr) writer->write_header({"name", "value"});
     auto write = [&](const std::vector<Measurement>& measurements, const std::vector<double>& results) {
         for (std::size_t i = 0; i < results.size() && i < measurements.size(); ++i) {
@@ -158,7 +158,7 @@ void write_measurements(const Circuit& circuit, const std::vector<double>& tran_
     write(circuit.ac_measurements, ac_results);
 }
 
-std::vector<double> write_ac(const MnaSystem& system, CsvWriter& writer, const RunReport& report) {
+std::vector<double> write_ac(const MnaSystem& system, TableWriter& writer, const RunReport& report) {
     // Circuit is owned by the caller; default probes are added here only for the table.
     auto& circuit = const_cast<Circuit&>(system.circuit());
     if (circuit.ac_outputs.empty()) {
@@ -180,7 +180,7 @@ std::vector<double> write_ac(const MnaSystem& system, CsvWriter& writer, const R
     return reported(measurements.outcomes(), report);
 }
 
-void write_modes(const MnaSystem& system, CsvWriter& writer, const RunReport& report) {
+void write_modes(const MnaSystem& system, TableWriter& writer, const RunReport& report) {
     const Circuit& circuit = system.circuit();
     std::vector<Mode> modes = compute_modes(system);
     std::vector<std::string> header{"mode", "natural_hz", "damped_hz", "damping_ratio"};

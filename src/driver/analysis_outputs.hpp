@@ -1,5 +1,5 @@
 #pragma once
-// Internal to the driver: each analysis run into its own CSV table.
+// Internal to the library front ends (driver, api): each analysis run into its own table.
 #include <cstdio>
 
 #include "gravelsim/analysis/stop_request.hpp"
@@ -15,20 +15,20 @@ struct RunReport {
 };
 
 // Each throws SimulationError when its analysis fails.
-void write_operating_point(const MnaSystem& system, CsvWriter& writer, const RunReport& report);
+void write_operating_point(const MnaSystem& system, TableWriter& writer, const RunReport& report);
 // Returns the .meas tran results, in the order of Circuit::measurements (NaN
 // for one that failed, reported on report.messages). With no writer the
 // waveforms are not written (a sweep point keeps only its measurements).
 // If the run fails or `stop` interrupts it, every row computed so far has
 // reached the writer before the exception leaves.
-std::vector<double> write_transient(Circuit& circuit, const MnaSystem& system, CsvWriter* writer,
+std::vector<double> write_transient(Circuit& circuit, const MnaSystem& system, TableWriter* writer,
                                     const RunReport& report, const StopRequest* stop = nullptr);
 // Prints "name = value" (or "name = failed") for the .meas tran results and
 // then the .meas ac ones, and writes them as rows of `writer` when given.
 void write_measurements(const Circuit& circuit, const std::vector<double>& tran_results,
-                        const std::vector<double>& ac_results, CsvWriter* writer, const RunReport& report);
+                        const std::vector<double>& ac_results, TableWriter* writer, const RunReport& report);
 // Returns the .meas ac results, in the order of Circuit::ac_measurements.
-std::vector<double> write_ac(const MnaSystem& system, CsvWriter& writer, const RunReport& report);
-void write_modes(const MnaSystem& system, CsvWriter& writer, const RunReport& report);
+std::vector<double> write_ac(const MnaSystem& system, TableWriter& writer, const RunReport& report);
+void write_modes(const MnaSystem& system, TableWriter& writer, const RunReport& report);
 
 }  // namespace gravelsim

@@ -10,7 +10,7 @@ constexpr std::size_t target_chunk_values = 1 << 15;
 constexpr std::size_t max_queued_chunks = 8;
 }  // namespace
 
-PipelinedCsvWriter::PipelinedCsvWriter(CsvWriter& writer, std::size_t values_per_row)
+PipelinedCsvWriter::PipelinedCsvWriter(TableWriter& writer, std::size_t values_per_row)
     : writer_(writer), row_width_(values_per_row + 1),
       chunk_rows_(std::max<std::size_t>(1, target_chunk_values / (values_per_row + 1))) {
     filling_.reserve(chunk_rows_ * row_width_);

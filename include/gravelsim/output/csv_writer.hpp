@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "gravelsim/output/table_writer.hpp"
+
 namespace gravelsim {
 
 // Writes a CSV table fast (std::to_chars shortest round-trip form, large
@@ -14,18 +16,18 @@ namespace gravelsim {
 // the temporary file is removed, so a failed run never leaves a file that
 // looks complete. Without a path, rows go to stdout. A path naming a device
 // or FIFO (/dev/null, a pipe) is written directly, like stdout.
-class CsvWriter {
+class CsvWriter final : public TableWriter {
 public:
     explicit CsvWriter(std::optional<std::filesystem::path> path);
-    ~CsvWriter();
+    ~CsvWriter() override;
     CsvWriter(const CsvWriter&) = delete;
     CsvWriter& operator=(const CsvWriter&) = delete;
 
-    void write_header(const std::vector<std::string>& columns);
-    void write_row(double first, std::span<const double> values);
+    void write_header(const std::vector<std::string>& columns) override;
+    void write_row(double first, std::span<const double> values) override;
     void write_row(std::span<const double> values);
     // A row whose first field is text (".op" tables: quantity,value).
-    void write_labeled_row(const std::string& label, std::span<const double> values);
+    void write_labeled_row(const std::string& label, std::span<const double> values) override;
     // A line starting with '#', for --keep-partial notes.
     void write_comment(const std::string& text);
     // Flushes; for a file, renames the temporary onto the target. Throws std::runtime_error on I/O failure.

@@ -17,7 +17,7 @@ namespace gravelsim {
 // chunks, in order, so the file is byte-identical to a direct write.
 class PipelinedCsvWriter {
 public:
-    PipelinedCsvWriter(CsvWriter& writer, std::size_t values_per_row);
+    PipelinedCsvWriter(TableWriter& writer, std::size_t values_per_row);
     ~PipelinedCsvWriter();
     PipelinedCsvWriter(const PipelinedCsvWriter&) = delete;
     PipelinedCsvWriter& operator=(const PipelinedCsvWriter&) = delete;
@@ -30,7 +30,7 @@ private:
     void hand_over();
     void drain();
 
-    CsvWriter& writer_;
+    TableWriter& writer_;
     std::size_t row_width_;
     std::size_t chunk_rows_;
     std::vector<double> filling_;

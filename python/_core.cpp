@@ -1,0 +1,231 @@
+// gravelsim._core: the Python binding of the library's in-memory front end
+// (gravelsim/driver/loaded_netlist.hpp) and of the ISO 2631 evaluation. The
+// pure-Python layer (python/gravelsim) turns these results into numpy and
+// pandas objects; nothing here parses, integrates or formats.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/filesystem.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/pair.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <csignal>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "gravelsim/analysis/simulation_error.hpp"
+#include "gravelsim/analysis/stop_request.hpp"
+#include "gravelsim/comfort/iso2631.hpp"
+#include "gravelsim/driver/loaded_netlist.hpp"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace {
+
+using gravelsim::api::LoadedNetlist;
+using gravelsim::api::Override;
+using gravelsim::api::RunOptions;
+using gravelsim::api::RunResult;
+using gravelsim::api::Table;
+
+// The Python exception types the translator raises; they live as long as the module.
+struct ErrorTypes {
+    nb::object netlist_error;
+    nb::object simulation_error;
+};
+
+// A row-major table as a 2-D float64 array that owns the vector it views:
+// no copy on the way to numpy.
+nb::object to_python(Table&& table) {
+    const std::size_t shape[2] = {table.rows(), table.width()};
+    auto* values = new std::vector<double>(std::move(table.values));
+    nb::capsule owner(values, [](void* p) noexcept { delete static_cast<std::vector<double>*>(p); });
+    nb::ndarray<nb::numpy, double, nb::ndim<2>> array(values->data(), 2, shape, owner);
+    nb::dict out;
+    out["columns"] = table.columns;
+    out["labels"] = table.labels;
+    out["values"] = array;
+    return out;
+}
+
+nb::object optional_table(std::optional<Table>& table) {
+    if (!table) return nb::none();
+    return to_python(std::move(*table));
+}
+
+nb::dict to_python(RunResult&& r) {
+    nb::dict out;
+    out["op"] = optional_table(r.op);
+    out["tran"] = optional_table(r.tran);
+    out["ac"] = optional_table(r.ac);
+    out["modes"] = optional_table(r.modes);
+    nb::list meas;
+    for (const auto& m : r.measurements) meas.append(nb::make_tuple(m.name, m.value));
+    out["meas"] = meas;
+    out["warnings"] = r.warnings;
+    return out;
+}
+
+std::vector<Override> overrides_of(const std::vector<std::pair<std::string, std::string>>& given) {
+    std::vector<Override> out;
+    for (const auto& [name, value] : given) out.push_back({name, value});
+    return out;
+}
+
+// Runs the netlist on a worker thread without the GIL, so that other Python
+// threads run (two simulations at once on two cores), while this thread
+// wakes every 20 ms to let Python see a Ctrl-C: the run is then asked to stop
+// at its next integrator step, and KeyboardInterrupt propagates.
+RunResult run_releasing_gil(const LoadedNetlist& netlist, RunOptions options) {
+    gravelsim::StopRequest stop;
+    options.stop = &stop;
+    std::optional<RunResult> result;
+    std::exception_ptr failure;
+    std::mutex mutex;
+    std::condition_variable finished;
+    bool done = false, interrupted = false;
+    {
+        nb::gil_scoped_release unlocked;
+        std::thread worker([&] {
+            try {
+                result = netlist.run(options);
+            } catch (...) {
+                failure = std::current_exception();
+            }
+            std::lock_guard lock(mutex);
+            done = true;
+            finished.notify_one();
+        });
+        std::unique_lock lock(mutex);
+        while (!finished.wait_for(lock, std::chrono::milliseconds(20), [&] { return done; })) {
+            if (interrupted) continue;
+            lock.unlock();
+            {
+                nb::gil_scoped_acquire locked;
+                // Only the main thread sees signals; elsewhere this returns 0.
+                if (PyErr_CheckSignals() != 0) {
+                    interrupted = true;
+                    stop.request(SIGINT);
+                }
+            }
+            lock.lock();
+        }
+        lock.unlock();
+        worker.join();
+    }
+    if (interrupted) throw nb::python_error();  // the KeyboardInterrupt PyErr_CheckSignals left set
+    if (failure) std::rethrow_exception(failure);
+    return std::move(*result);
+}
+
+void translate(const std::exception_ptr& p, void* payload) {
+    const auto& types = *static_cast<const ErrorTypes*>(payload);
+    try {
+        std::rethrow_exception(p);
+    } catch (const gravelsim::api::NetlistError& e) {
+        nb::list diagnostics;
+        for (const auto& d : e.diagnostics()) diagnostics.append(nb::cast(d));
+        nb::object error = types.netlist_error(e.what());
+        error.attr("diagnostics") = diagnostics;
+        PyErr_SetObject(types.netlist_error.ptr(), error.ptr());
+    } catch (const gravelsim::SimulationError& e) {
+        nb::object error = types.simulation_error(e.what());
+        error.attr("time") = e.reached() ? nb::cast(*e.reached()) : nb::none();
+        error.attr("reason") = e.reason();
+        PyErr_SetObject(types.simulation_error.ptr(), error.ptr());
+    } catch (const gravelsim::comfort::SignalError& e) {
+        PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const gravelsim::Interrupted& e) {
+        PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
+    }
+}
+
+nb::dict comfort_measures(nb::ndarray<const double, nb::ndim<1>, nb::c_contig> time,
+                          nb::ndarray<const double, nb::ndim<1>, nb::c_contig> acceleration, const std::string& weighting,
+                          std::optional<double> from) {
+    auto w = gravelsim::comfort::parse_weighting(weighting);
+    if (!w) throw nb::value_error(("unknown weighting '" + weighting + "'; one of wk, wd, we, wc, wf").c_str());
+    if (time.shape(0) != acceleration.shape(0)) throw nb::value_error("time and values differ in length");
+    const std::span<const double> t(time.data(), time.shape(0)), a(acceleration.data(), acceleration.shape(0));
+    gravelsim::comfort::Evaluation e;
+    {
+        nb::gil_scoped_release unlocked;
+        e = gravelsim::comfort::evaluate(t, a, *w, "signal", from);
+    }
+    const auto& m = e.measures;
+    nb::dict out;
+    out["aw"] = m.aw;
+    out["vdv"] = m.vdv;
+    out["mtvv"] = m.mtvv;
+    out["crest"] = m.crest;
+    out["band"] = gravelsim::comfort::comfort_band_applies(*w) ? nb::cast(gravelsim::comfort::comfort_band(m.aw)) : nb::none();
+    out["sample_rate"] = e.sample_rate;
+    out["samples"] = e.samples;
+    return out;
+}
+
+}  // namespace
+
+NB_MODULE(_core, m) {
+    m.doc() = "gravelsim's compiled core; use the gravelsim package, not this module";
+
+    nb::class_<gravelsim::api::Diagnostic>(m, "Diagnostic", "One problem found in the input, with its place.")
+        .def_ro("file", &gravelsim::api::Diagnostic::file)
+        .def_ro("line", &gravelsim::api::Diagnostic::line)
+        .def_ro("column", &gravelsim::api::Diagnostic::column)
+        .def_ro("severity", &gravelsim::api::Diagnostic::severity)
+        .def_ro("message", &gravelsim::api::Diagnostic::message)
+        .def("__repr__", [](const gravelsim::api::Diagnostic& d) {
+            return d.file + ":" + std::to_string(d.line) + ":" + std::to_string(d.column) + ": " + d.severity + ": " +
+                   d.message;
+        });
+
+    auto* types = new ErrorTypes{
+        nb::steal(PyErr_NewExceptionWithDoc("gravelsim.NetlistError",
+                                            "Bad input: .diagnostics lists every problem (file, line, column, "
+                                            "severity, message); str() is the compiler-style text.",
+                                            PyExc_ValueError, nullptr)),
+        nb::steal(PyErr_NewExceptionWithDoc("gravelsim.SimulationError",
+                                            "An analysis failed: .time is how far it got (or None), .reason why.",
+                                            PyExc_RuntimeError, nullptr))};
+    m.attr("NetlistError") = types->netlist_error;
+    m.attr("SimulationError") = types->simulation_error;
+    // The types outlive every translation: the capsule frees them with the module.
+    m.attr("_error_types") = nb::capsule(types, [](void* p) noexcept { delete static_cast<ErrorTypes*>(p); });
+    nb::register_exception_translator(translate, types);
+
+    nb::class_<LoadedNetlist>(m, "Netlist")
+        .def_prop_ro("name", &LoadedNetlist::name)
+        .def_prop_ro("parameters", &LoadedNetlist::parameter_names)
+        .def(
+            "run",
+            [](const LoadedNetlist& n, const std::vector<std::pair<std::string, std::string>>& params,
+               std::optional<double> tstop) {
+                RunOptions options;
+                options.parameters = overrides_of(params);
+                options.tstop = tstop;
+                return to_python(run_releasing_gil(n, options));
+            },
+            "params"_a, "tstop"_a = nb::none());
+
+    m.def(
+        "load",
+        [](const std::filesystem::path& path, const std::vector<std::pair<std::string, std::string>>& params) {
+            return LoadedNetlist::from_file(path, overrides_of(params));
+        },
+        "path"_a, "params"_a);
+    m.def(
+        "loads",
+        [](const std::string& text, const std::string& name,
+           const std::vector<std::pair<std::string, std::string>>& params) {
+            return LoadedNetlist::from_text(text, name, overrides_of(params));
+        },
+        "text"_a, "name"_a, "params"_a);
+    m.def("comfort", &comfort_measures, "time"_a, "values"_a, "weighting"_a, "start"_a = nb::none());
+    m.attr("__version__") = GRAVELSIM_VERSION;
+}

@@ -1,0 +1,35 @@
+"""gravelsim from Python: netlists loaded once and run in memory, results as
+numpy arrays and pandas DataFrames, sweeps on threads, ISO 2631 comfort.
+
+    >>> import gravelsim
+    >>> car = gravelsim.load("netlists/halfcar_passive.net")
+    >>> result = car.run({"speed": 10})
+    >>> result.time, result["zc"], result.meas["zc_pp"]
+
+The engine is the compiled library the command line uses (gravelsim._core):
+the same rows, bit for bit, as `gravelsim run` writes to CSV.
+"""
+
+from __future__ import annotations
+
+from ._core import Diagnostic, NetlistError, SimulationError, __version__
+from ._results import AcResult, Comfort, OperatingPoint, Result
+from ._netlist import GravelsimWarning, Netlist, comfort, load, loads, run, sweep
+
+__all__ = [
+    "AcResult",
+    "Comfort",
+    "Diagnostic",
+    "GravelsimWarning",
+    "Netlist",
+    "NetlistError",
+    "OperatingPoint",
+    "Result",
+    "SimulationError",
+    "__version__",
+    "comfort",
+    "load",
+    "loads",
+    "run",
+    "sweep",
+]

@@ -1,0 +1,168 @@
+"""load, run, sweep and comfort: the calls a notebook makes."""
+
+from __future__ import annotations
+
+import itertools
+import os
+import warnings
+from concurrent.futures import ThreadPoolExecutor
+from typing import Iterable, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _core
+from ._results import Comfort, Result
+
+Params = Optional[Mapping[str, Union[float, int, str]]]
+
+
+class GravelsimWarning(UserWarning):
+    """A warning from the netlist or from a run (the CLI prints them on stderr)."""
+
+
+def _pairs(params: Params):
+    """Parameter values as the text --param takes: floats in their shortest
+    round-trip form (repr), so the engine reads back exactly the value given."""
+    if not params:
+        return []
+    out = []
+    for name, value in params.items():
+        if isinstance(value, (bool, np.bool_)):
+            raise TypeError(f"parameter {name!r}: a number or an expression text, not {value!r}")
+        if isinstance(value, (int, float, np.integer, np.floating)):
+            out.append((str(name), repr(float(value))))
+        else:
+            out.append((str(name), str(value)))
+    return out
+
+
+def _warn(messages: Iterable[str]) -> None:
+    for message in messages:
+        warnings.warn(message, GravelsimWarning, stacklevel=3)
+
+
+class Netlist:
+    """A netlist parsed and checked once; run() elaborates it anew with the
+    parameters given, so runs with other values never re-read the file."""
+
+    def __init__(self, core: "_core.Netlist"):
+        self._core = core
+
+    @property
+    def name(self) -> str:
+        return self._core.name
+
+    @property
+    def parameters(self):
+        """The top-level .param names."""
+        return list(self._core.parameters)
+
+    def run(self, params: Params = None, *, tstop: Optional[float] = None) -> Result:
+        """Run every analysis of the netlist with `params` replacing .param values.
+
+        `tstop` replaces the .tran stop time (the netlist's TSTOP still sets
+        the defaults that refer to it, as a PULSE's period). Runs release the
+        GIL, so threads run simulations side by side; Ctrl-C stops a run
+        within one integrator step and raises KeyboardInterrupt.
+        """
+        raw = self._core.run(_pairs(params), tstop)
+        result = Result(raw)
+        _warn(result.warnings)
+        return result
+
+    def __repr__(self) -> str:
+        return f"<gravelsim.Netlist {self.name!r}>"
+
+
+def load(path: Union[str, os.PathLike], params: Params = None) -> Netlist:
+    """Parse and check a netlist file; NetlistError lists every problem."""
+    return Netlist(_core.load(os.fspath(path), _pairs(params)))
+
+
+def loads(text: str, name: str = "<string>", params: Params = None) -> Netlist:
+    """The same from the netlist's text (its first line is the title)."""
+    return Netlist(_core.loads(text, name, _pairs(params)))
+
+
+def run(path: Union[str, os.PathLike], params: Params = None, **kwargs) -> Result:
+    """load(path).run(params, **kwargs) in one call."""
+    return load(path).run(params, **kwargs)
+
+
+def sweep(path: Union[str, os.PathLike, Netlist], params: Mapping[str, Sequence[float]], jobs: Optional[int] = None,
+          progress: bool = False):
+    """Run every combination of the parameter values (the first varies
+    slowest, as in `gravelsim sweep`) on `jobs` threads (default: every core).
+
+    Returns a pandas DataFrame, one row per point: the parameters, then each
+    .meas result (without .meas, the peak |value| of every .print column,
+    named max_abs(column) as the CLI's summary names it).
+    """
+    import pandas as pd
+
+    netlist = path if isinstance(path, Netlist) else load(path)
+    names = list(params)
+    axes = [np.atleast_1d(np.asarray(params[n], dtype=float)).tolist() for n in names]
+    points = list(itertools.product(*axes))
+
+    def one(point):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", GravelsimWarning)
+            result = netlist.run(dict(zip(names, point)))
+        if result.meas:
+            return result.meas
+        return {f"max_abs({c})": float(np.max(np.abs(result[c]))) for c in result.columns[1:]}
+
+    workers = jobs or os.cpu_count() or 1
+    bar = _progress_bar(len(points)) if progress else None
+    rows = []
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        for point, measured in zip(points, pool.map(one, points)):
+            rows.append({**dict(zip(names, point)), **measured})
+            if bar is not None:
+                bar.update(1)
+    if bar is not None:
+        bar.close()
+    return pd.DataFrame(rows)
+
+
+def _progress_bar(total: int):
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        return _TextBar(total)
+    return tqdm(total=total, unit="point")
+
+
+class _TextBar:
+    """A one-line progress count where tqdm is not installed."""
+
+    def __init__(self, total: int):
+        self.total, self.done = total, 0
+
+    def update(self, n: int) -> None:
+        self.done += n
+        print(f"\rgravelsim sweep: {self.done}/{self.total} points", end="", flush=True)
+
+    def close(self) -> None:
+        print()
+
+
+def comfort(values, *, time=None, fs: Optional[float] = None, weighting: str = "wk",
+            start: Optional[float] = None) -> Comfort:
+    """ISO 2631-1 evaluation of an acceleration signal, as `gravelsim comfort`.
+
+    Give the sample times (`time=`) or the sampling rate (`fs=`, samples from
+    t = 0). `start` leaves out the samples before that time (the filters'
+    start-up). ValueError for a signal the standard's method cannot take.
+    """
+    a = np.ascontiguousarray(values, dtype=float)
+    if time is None:
+        if fs is None:
+            raise TypeError("comfort() needs time= or fs=")
+        t = np.arange(a.shape[0], dtype=float) / float(fs)
+    else:
+        t = np.ascontiguousarray(time, dtype=float)
+    m = _core.comfort(t, a, weighting, start)
+    return Comfort(aw=m["aw"], vdv=m["vdv"], mtvv=m["mtvv"], crest=m["crest"], band=m["band"],
+                   sample_rate=m["sample_rate"], samples=int(m["samples"]))

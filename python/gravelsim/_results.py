@@ -1,0 +1,112 @@
+"""Result objects: thin views over the arrays the compiled core hands over
+(no copies: a column is a view into the run's table)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Dict, List, Optional
+
+import numpy as np
+
+
+class _Table:
+    """A numeric table: the first column is the independent variable."""
+
+    def __init__(self, raw: dict):
+        self.columns: List[str] = list(raw["columns"])
+        self._values: np.ndarray = raw["values"]
+        self._index = {name: j for j, name in enumerate(self.columns)}
+
+    def __getitem__(self, column: str) -> np.ndarray:
+        try:
+            return self._values[:, self._index[column]]
+        except KeyError:
+            raise KeyError(f"no column {column!r}; the columns are {', '.join(self.columns)}") from None
+
+    def __contains__(self, column: str) -> bool:
+        return column in self._index
+
+    def __len__(self) -> int:
+        return self._values.shape[0]
+
+    @property
+    def values(self) -> np.ndarray:
+        """The whole table, one row per time (or frequency), as in the CSV."""
+        return self._values
+
+    def to_pandas(self):
+        import pandas as pd
+
+        first = self.columns[0]
+        frame = pd.DataFrame(self._values[:, 1:], columns=self.columns[1:], index=self._values[:, 0], copy=False)
+        frame.index.name = first
+        return frame
+
+
+class AcResult(_Table):
+    """The .ac table: .frequency and the printed columns (vm(), vp(), vdb(), ...)."""
+
+    @property
+    def frequency(self) -> np.ndarray:
+        return self._values[:, 0]
+
+    def complex(self, node: str) -> np.ndarray:
+        """The complex phasor of a node from its printed vr()/vi() or vm()/vp() columns."""
+        if f"vr({node})" in self and f"vi({node})" in self:
+            return self[f"vr({node})"] + 1j * self[f"vi({node})"]
+        if f"vm({node})" in self and f"vp({node})" in self:
+            return self[f"vm({node})"] * np.exp(1j * np.radians(self[f"vp({node})"]))
+        raise KeyError(f"print vr({node}) and vi({node}), or vm({node}) and vp({node}), to get the phasor of {node}")
+
+
+class OperatingPoint(dict):
+    """The .op values by name: {"v(1)": ..., "i(r1)": ...}."""
+
+
+class Result(_Table):
+    """Everything one run computed.
+
+    result.time and result["zc"] are the .print tran columns (numpy views),
+    result.meas the .meas results by name (NaN where one failed), and .op,
+    .ac and .modes the other analyses the netlist runs (None otherwise).
+    """
+
+    def __init__(self, raw: dict):
+        self._has_tran = raw["tran"] is not None
+        super().__init__(raw["tran"] if self._has_tran else {"columns": ["time"], "values": np.zeros((0, 1))})
+        self.meas: Dict[str, float] = {name: value for name, value in raw["meas"]}
+        self.warnings: List[str] = list(raw["warnings"])
+        self.op: Optional[OperatingPoint] = None
+        if raw["op"] is not None:
+            values = raw["op"]["values"][:, 0]
+            self.op = OperatingPoint(zip(raw["op"]["labels"], values.tolist()))
+        self.ac: Optional[AcResult] = AcResult(raw["ac"]) if raw["ac"] is not None else None
+        self.modes: Optional[_Table] = _Table(raw["modes"]) if raw["modes"] is not None else None
+
+    @property
+    def time(self) -> np.ndarray:
+        return self._values[:, 0]
+
+    def __repr__(self) -> str:
+        parts = []
+        if self._has_tran:
+            parts.append(f"tran: {len(self)} rows x {len(self.columns) - 1} columns")
+        for name in ("op", "ac", "modes"):
+            if getattr(self, name) is not None:
+                parts.append(name)
+        if self.meas:
+            parts.append(f"{len(self.meas)} measurements")
+        return f"<gravelsim.Result {', '.join(parts) or 'empty'}>"
+
+
+@dataclass(frozen=True)
+class Comfort:
+    """ISO 2631-1 evaluation of one acceleration signal, as `gravelsim comfort` gives it."""
+
+    aw: float      # frequency-weighted RMS, m/s^2
+    vdv: float     # vibration dose value, m/s^1.75
+    mtvv: float    # maximum transient vibration value (1 s running RMS); NaN if shorter than 1 s
+    crest: float   # crest factor
+    band: Optional[str]  # Annex C comfort reaction (Wk, Wd, Wc only)
+    sample_rate: float
+    samples: int

@@ -1,0 +1,229 @@
+#include "gravelsim/driver/loaded_netlist.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+
+#include <fmt/format.h>
+
+#include "gravelsim/diag/source_manager.hpp"
+#include "gravelsim/elaborate/elaborator.hpp"
+#include "gravelsim/mna/mna_system.hpp"
+#include "gravelsim/mna/topology_check.hpp"
+#include "gravelsim/netlist/parser.hpp"
+#include "gravelsim/output/table_writer.hpp"
+#include "analysis_outputs.hpp"
+
+namespace gravelsim::api {
+
+struct LoadedNetlist::State {
+    std::string name;
+    SourceManager sources;  // copied per run: its line cache is not thread-safe
+    netlist::Netlist parsed;
+    std::vector<Override> parameters;  // given at load, under any given at run
+};
+
+namespace {
+
+const char* severity_name(Severity s) {
+    return s == Severity::error ? "error" : s == Severity::warning ? "warning" : "note";
+}
+
+std::vector<Diagnostic> diagnostics_of(const Diagnostics& diags, const SourceManager& sources) {
+    std::vector<Diagnostic> out;
+    for (const auto& d : diags.entries()) {
+        Diagnostic item;
+        if (d.loc.valid()) {
+            item.file = sources.path(d.loc.file);
+            item.line = d.loc.line;
+            item.column = d.loc.col;
+        }
+        item.severity = severity_name(d.severity);
+        item.message = d.message;
+        out.push_back(std::move(item));
+    }
+    return out;
+}
+
+[[noreturn]] void throw_bad_input(const Diagnostics& diags, const SourceManager& sources) {
+    throw NetlistError(diags.render(sources), diagnostics_of(diags, sources));
+}
+
+// Overrides live in a pseudo-file, as the CLI's --param, so their errors point at them.
+std::vector<ParameterOverride> read_overrides(const std::vector<Override>& given, SourceManager& sources) {
+    std::string text;
+    for (const auto& o : given) text += fmt::format("{}={}\n", o.name, o.value);
+    const std::uint32_t file = sources.add("<parameters>", text);
+    std::vector<ParameterOverride> out;
+    for (std::size_t i = 0; i < given.size(); ++i) {
+        const auto line = static_cast<std::uint32_t>(i + 1);
+        const auto name_width = static_cast<std::uint32_t>(given[i].name.size());
+        netlist::Value value{given[i].value, SourceLoc{file, line, name_width + 2,
+                                                        static_cast<std::uint32_t>(given[i].value.size())}};
+        out.push_back({given[i].name, std::move(value), SourceLoc{file, line, 1, name_width}});
+    }
+    return out;
+}
+
+struct Elaborated {
+    SourceManager sources;
+    Diagnostics diags;
+    std::unique_ptr<Circuit> circuit;
+};
+
+Elaborated elaborate_with(const LoadedNetlist::State& state, const std::vector<Override>& extra) {
+    Elaborated e{state.sources, Diagnostics{}, nullptr};
+    std::vector<Override> all = state.parameters;
+    for (const auto& o : extra) {
+        auto same = std::find_if(all.begin(), all.end(), [&](const Override& a) { return a.name == o.name; });
+        if (same != all.end()) *same = o;
+        else all.push_back(o);
+    }
+    ElaborationOptions options;
+    options.overrides = read_overrides(all, e.sources);
+    options.sources = &e.sources;
+    e.circuit = elaborate(state.parsed, options, e.diags);
+    if (!e.diags.has_errors()) {
+        const AnalysisSpec& spec = e.circuit->analysis;
+        check_topology(*e.circuit, (spec.tran && !spec.tran->uic) || spec.op, e.diags);
+    }
+    if (!e.diags.has_errors() && !e.circuit->analysis.tran && !e.circuit->analysis.ac && !e.circuit->analysis.op &&
+        !e.circuit->analysis.modes)
+        e.diags.error(state.parsed.title_loc, "nothing to run: the netlist has no .tran, .ac, .op or .modes card");
+    if (e.diags.has_errors()) throw_bad_input(e.diags, e.sources);
+    return e;
+}
+
+Table table_of(MemoryTable& memory) {
+    Table t;
+    t.columns = memory.columns();
+    t.labels = memory.labels();
+    t.values = memory.take_values();
+    return t;
+}
+
+// The analyses' messages (warnings, failed measurements) are written to a
+// FILE* as in the CLI; here they are collected, one message per line.
+class MessageCapture {
+public:
+    MessageCapture() : file_(open_memstream(&buffer_, &size_)) {
+        if (file_ == nullptr) throw std::runtime_error("cannot capture the run's messages (open_memstream failed)");
+    }
+    ~MessageCapture() {
+        if (file_ != nullptr) std::fclose(file_);
+        std::free(buffer_);
+    }
+    MessageCapture(const MessageCapture&) = delete;
+    MessageCapture& operator=(const MessageCapture&) = delete;
+    [[nodiscard]] std::FILE* file() const { return file_; }
+    // The lines written so far that carry a warning or a failed measurement.
+    [[nodiscard]] std::vector<std::string> warnings() {
+        std::fflush(file_);
+        std::vector<std::string> out;
+        std::string text(buffer_ != nullptr ? buffer_ : "", size_);
+        std::size_t start = 0;
+        while (start < text.size()) {
+            std::size_t end = text.find('\n', start);
+            if (end == std::string::npos) end = text.size();
+            std::string line = text.substr(start, end - start);
+            const std::string prefix = "gravelsim: warning: ";
+            if (line.starts_with(prefix)) out.push_back(line.substr(prefix.size()));
+            else if (line.find("its result is nan (failed)") != std::string::npos) out.push_back(line);
+            start = end + 1;
+        }
+        return out;
+    }
+
+private:
+    char* buffer_ = nullptr;
+    std::size_t size_ = 0;
+    std::FILE* file_;
+};
+
+}  // namespace
+
+LoadedNetlist LoadedNetlist::from_file(const std::filesystem::path& path, const std::vector<Override>& parameters) {
+    auto state = std::make_shared<State>();
+    state->name = path.string();
+    state->parameters = parameters;
+    Diagnostics diags;
+    state->parsed = netlist::parse_file(path, state->sources, diags);
+    if (diags.has_errors()) throw_bad_input(diags, state->sources);
+    LoadedNetlist loaded(state);
+    (void)elaborate_with(*state, {});  // every elaboration error at load time
+    return loaded;
+}
+
+LoadedNetlist LoadedNetlist::from_text(const std::string& text, const std::string& name,
+                                       const std::vector<Override>& parameters) {
+    auto state = std::make_shared<State>();
+    state->name = name;
+    state->parameters = parameters;
+    Diagnostics diags;
+    state->parsed = netlist::parse_text(name, text, state->sources, diags);
+    if (diags.has_errors()) throw_bad_input(diags, state->sources);
+    LoadedNetlist loaded(state);
+    (void)elaborate_with(*state, {});
+    return loaded;
+}
+
+const std::string& LoadedNetlist::name() const { return state_->name; }
+
+std::vector<std::string> LoadedNetlist::parameter_names() const {
+    std::vector<std::string> names;
+    for (const auto& statement : state_->parsed.top.statements) {
+        const auto* card = std::get_if<netlist::DotCard>(&statement);
+        if (card == nullptr || card->command != "param") continue;
+        for (const auto& item : card->items)
+            if (item.kind == netlist::Item::Kind::assignment) names.push_back(item.name);
+    }
+    return names;
+}
+
+RunResult LoadedNetlist::run(const RunOptions& options) const {
+    Elaborated e = elaborate_with(*state_, options.parameters);
+    Circuit& circuit = *e.circuit;
+    RunResult result;
+    for (const auto& d : e.diags.entries())
+        if (d.severity == Severity::warning) result.warnings.push_back(d.message);
+    if (options.tstop && circuit.analysis.tran) {
+        if (!(*options.tstop > circuit.analysis.tran->tstart))
+            throw std::invalid_argument(fmt::format("tstop must be after the .tran start ({:g} s), got {:g}",
+                                                    circuit.analysis.tran->tstart, *options.tstop));
+        circuit.analysis.tran->tstop = *options.tstop;
+    }
+    MessageCapture messages;
+    RunReport report{messages.file(), false};
+    throw_if_stopped(options.stop);
+    MnaSystem system(circuit);
+    const AnalysisSpec& spec = circuit.analysis;
+    std::vector<double> tran_measured, ac_measured;
+    if (spec.op) {
+        MemoryTable table;
+        write_operating_point(system, table, report);
+        result.op = table_of(table);
+    }
+    if (spec.tran) {
+        MemoryTable table;
+        tran_measured = write_transient(circuit, system, &table, report, options.stop);
+        result.tran = table_of(table);
+    }
+    if (spec.ac) {
+        MemoryTable table;
+        ac_measured = write_ac(system, table, report);
+        result.ac = table_of(table);
+    }
+    if (spec.modes) {
+        MemoryTable table;
+        write_modes(system, table, report);
+        result.modes = table_of(table);
+    }
+    for (std::size_t i = 0; i < tran_measured.size() && i < circuit.measurements.size(); ++i)
+        result.measurements.push_back({circuit.measurements[i].name, tran_measured[i]});
+    for (std::size_t i = 0; i < ac_measured.size() && i < circuit.ac_measurements.size(); ++i)
+        result.measurements.push_back({circuit.ac_measurements[i].name, ac_measured[i]});
+    for (auto& w : messages.warnings()) result.warnings.push_back(std::move(w));
+    return result;
+}
+
+}  // namespace gravelsim::api

@@ -1,0 +1,42 @@
+"""Shared fixtures: the repository, the CLI next to the package, CSV reading."""
+
+import csv
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="session")
+def root():
+    return ROOT
+
+
+@pytest.fixture(scope="session")
+def cli():
+    """The command-line program built by tools/build (the same library)."""
+    path = Path(os.environ.get("GRAVELSIM_CLI", ROOT / "build" / "gravelsim"))
+    if not path.exists():
+        pytest.skip(f"the command line {path} is not built (tools/build)")
+    return path
+
+
+def read_csv(path):
+    """Header and float64 rows; the CLI writes shortest round-trip numbers, so
+    reading them back gives the engine's doubles exactly."""
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    header = rows[0]
+    data = np.array([[float(x) for x in r] for r in rows[1:] if r and not r[0].startswith("#")], dtype=float)
+    return header, data
+
+
+def run_cli(cli, *args):
+    done = subprocess.run([str(cli), *map(str, args)], capture_output=True, text=True)
+    if done.returncode != 0:
+        raise AssertionError(f"gravelsim {' '.join(map(str, args))} failed ({done.returncode}):\n{done.stderr}")
+    return done
