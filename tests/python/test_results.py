@@ -83,3 +83,16 @@ def test_tstop_runs_as_a_netlist_with_that_stop_time(root, cli, tmp_path):
     short = gravelsim.load(source).run(tstop=2.0)
     assert short.time[-1] == 2.0
     assert np.array_equal(read_csv(tmp_path / "short.csv")[1], short.values)
+
+
+def test_the_study_example_script_runs_and_draws_its_figures(root, tmp_path):
+    """examples/study_figures.py, executed as a user would (CI runs it here)."""
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, str(root / "examples" / "study_figures.py"), str(tmp_path)],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    for name in ("zc_speeds.png", "zc_peaks.png"):
+        assert (tmp_path / name).stat().st_size > 10000
+    assert "zc_max" in done.stdout
