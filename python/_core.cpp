@@ -80,15 +80,26 @@ std::vector<Override> overrides_of(const std::vector<std::pair<std::string, std:
 // Runs the netlist on a worker thread without the GIL, so that other Python
 // threads run (two simulations at once on two cores), while this thread
 // wakes every 20 ms to let Python see a Ctrl-C: the run is then asked to stop
-// at its next integrator step, and KeyboardInterrupt propagates.
-RunResult run_releasing_gil(const LoadedNetlist& netlist, RunOptions options) {
-    gravelsim::StopRequest stop;
-    options.stop = &stop;
+// at its next integrator step, and KeyboardInterrupt propagates. Every
+// 0.25 s, and once at the end, `progress(reached, tstop, steps)` is called
+// (with the GIL) if given; an exception from it stops the run and propagates.
+RunResult run_releasing_gil(const LoadedNetlist& netlist, RunOptions options, nb::object progress) {
+    gravelsim::StopRequest channel;
+    options.stop = &channel;
     std::optional<RunResult> result;
     std::exception_ptr failure;
+    std::optional<nb::python_error> callback_error;
     std::mutex mutex;
     std::condition_variable finished;
     bool done = false, interrupted = false;
+    auto report = [&] {
+        try {
+            progress(channel.reached(), channel.tstop(), channel.steps());
+        } catch (nb::python_error& e) {
+            callback_error.emplace(std::move(e));
+            channel.request(SIGINT);
+        }
+    };
     {
         nb::gil_scoped_release unlocked;
         std::thread worker([&] {
@@ -101,16 +112,21 @@ RunResult run_releasing_gil(const LoadedNetlist& netlist, RunOptions options) {
             done = true;
             finished.notify_one();
         });
+        auto last_report = std::chrono::steady_clock::now();
         std::unique_lock lock(mutex);
         while (!finished.wait_for(lock, std::chrono::milliseconds(20), [&] { return done; })) {
-            if (interrupted) continue;
+            if (interrupted || callback_error) continue;
             lock.unlock();
             {
                 nb::gil_scoped_acquire locked;
                 // Only the main thread sees signals; elsewhere this returns 0.
                 if (PyErr_CheckSignals() != 0) {
                     interrupted = true;
-                    stop.request(SIGINT);
+                    channel.request(SIGINT);
+                } else if (!progress.is_none() &&
+                           std::chrono::steady_clock::now() - last_report >= std::chrono::milliseconds(250)) {
+                    last_report = std::chrono::steady_clock::now();
+                    report();
                 }
             }
             lock.lock();
@@ -119,7 +135,12 @@ RunResult run_releasing_gil(const LoadedNetlist& netlist, RunOptions options) {
         worker.join();
     }
     if (interrupted) throw nb::python_error();  // the KeyboardInterrupt PyErr_CheckSignals left set
+    if (callback_error) throw std::move(*callback_error);
     if (failure) std::rethrow_exception(failure);
+    if (!progress.is_none()) {
+        report();
+        if (callback_error) throw std::move(*callback_error);
+    }
     return std::move(*result);
 }
 
@@ -205,13 +226,13 @@ NB_MODULE(_core, m) {
         .def(
             "run",
             [](const LoadedNetlist& n, const std::vector<std::pair<std::string, std::string>>& params,
-               std::optional<double> tstop) {
+               std::optional<double> tstop, nb::object progress) {
                 RunOptions options;
                 options.parameters = overrides_of(params);
                 options.tstop = tstop;
-                return to_python(run_releasing_gil(n, options));
+                return to_python(run_releasing_gil(n, options, std::move(progress)));
             },
-            "params"_a, "tstop"_a = nb::none());
+            "params"_a, "tstop"_a = nb::none(), "progress"_a = nb::none());
 
     m.def(
         "load",

@@ -6,7 +6,7 @@ import itertools
 import os
 import warnings
 from concurrent.futures import ThreadPoolExecutor
-from typing import Iterable, Mapping, Optional, Sequence, Union
+from typing import Callable, Iterable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
@@ -57,15 +57,19 @@ class Netlist:
         """The top-level .param names."""
         return list(self._core.parameters)
 
-    def run(self, params: Params = None, *, tstop: Optional[float] = None) -> Result:
+    def run(self, params: Params = None, *, tstop: Optional[float] = None,
+            progress: Optional[Callable[[float, float, int], None]] = None) -> Result:
         """Run every analysis of the netlist with `params` replacing .param values.
 
         `tstop` replaces the .tran stop time (the netlist's TSTOP still sets
         the defaults that refer to it, as a PULSE's period). Runs release the
         GIL, so threads run simulations side by side; Ctrl-C stops a run
         within one integrator step and raises KeyboardInterrupt.
+        `progress(reached, tstop, steps)` is called every 0.25 s while the
+        transient runs and once at its end; an exception it raises stops the
+        run and propagates.
         """
-        raw = self._core.run(_pairs(params), tstop)
+        raw = self._core.run(_pairs(params), tstop, progress)
         result = Result(raw)
         _warn(result.warnings)
         return result

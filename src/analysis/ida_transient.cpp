@@ -310,6 +310,7 @@ public:
         }
         check(IDASetInitStep(mem, initial_step(0.0)), "IDASetInitStep");
 
+        if (stop != nullptr) stop->note_span(tran_.tstop);
         throw_if_stopped(stop, 0.0);
         while (next_row_ < grid_.size() && grid_[next_row_] <= 0.0) emit_current(sink, 0.0);
 
@@ -341,7 +342,7 @@ public:
                                       reached, reason);
             }
             // One relaxed atomic load per step.
-            throw_if_stopped(stop, reached);
+            step_done(stop, reached);
             if (flag == IDA_TSTOP_RETURN && next_row_ < grid_.size()) {
                 // A source corner: restart at low order so the kink is not smeared.
                 accumulate_stats();

@@ -397,6 +397,7 @@ public:
         }
         make_consistent(0.0, 0.0);
         set_stop(0.0, next_break);
+        if (stop != nullptr) stop->note_span(tran_.tstop);
         throw_if_stopped(stop, 0.0);
         while (next_row_ < grid_.size() && grid_[next_row_] <= 0.0) {
             if (held) {
@@ -425,7 +426,7 @@ public:
                 throw SimulationError(fmt::format("transient analysis stopped at t = {:.9g} s: {}", reached, reason),
                                       reached, reason);
             }
-            throw_if_stopped(stop, reached);
+            step_done(stop, reached);
             if (event && next_row_ < grid_.size()) {
                 check(IDAGetRootInfo(mem, roots_found_.data()), "IDAGetRootInfo");
                 remember_event(reached);

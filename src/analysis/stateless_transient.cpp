@@ -125,8 +125,9 @@ public:
         history_.hold(original_.values(z_));
         double t_done = 0.0;
         std::size_t next_corner = 0;
+        if (stop != nullptr) stop->note_span(tran.tstop);
         for (double t : grid) {
-            throw_if_stopped(stop, t_done);
+            step_done(stop, t_done);
             if (!integrals_.empty() && t > t_done) {
                 // Corners split the interval: the integrands are smooth between them.
                 double from = t_done;

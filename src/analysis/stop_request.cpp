@@ -31,4 +31,10 @@ void throw_if_stopped(const StopRequest* stop, std::optional<double> reached) {
     if (stop != nullptr && stop->requested()) throw Interrupted(stop->signal(), reached);
 }
 
+void step_done(const StopRequest* stop, double reached) {
+    if (stop == nullptr) return;
+    stop->note_progress(reached);
+    throw_if_stopped(stop, reached);
+}
+
 }  // namespace gravelsim

@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
     std::string run_waveforms;
     run->add_option("-j,--jobs", run_request.jobs, "With .step: parallel points (default: every core)");
     run->add_option("--keep-waveforms", run_waveforms, "With .step: also write each point's waveforms into DIR");
-    run->add_flag("--quiet", run_request.quiet, "With .step: no progress bar");
+    run->add_flag("--quiet", run_request.quiet, "No progress line (a run on a terminal shows one after a second; with .step, the sweep's bar)");
     run->add_flag("--keep-partial", run_request.keep_partial,
                   "If the run fails or is interrupted, keep the rows computed so far, closed by a "
                   "'# stopped at t=... : reason' line (exit code still 1, or 128 + the signal)");

@@ -1,5 +1,7 @@
 #include "gravelsim/driver/driver.hpp"
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 #include "gravelsim/analysis/simulation_error.hpp"
@@ -13,6 +15,7 @@
 #include "gravelsim/netlist/parser.hpp"
 #include "gravelsim/output/csv_writer.hpp"
 #include "analysis_outputs.hpp"
+#include "progress_line.hpp"
 #include "unfinished_run.hpp"
 
 
@@ -154,8 +157,13 @@ int run_netlist(const RunRequest& request, std::FILE* messages) {
             p.writer = std::make_unique<CsvWriter>(p.path);
             std::string kind = p.kind;
             if (kind == "op") write_operating_point(system, *p.writer, run_report);
-            else if (kind == "tran")
-                tran_measured = write_transient(*circuit, system, p.writer.get(), run_report, request.stop);
+            else if (kind == "tran") {
+                // The progress line reads the run's reports on its stop channel (the CLI's, or one of its own).
+                StopRequest own_channel;
+                const StopRequest& channel = request.stop != nullptr ? *request.stop : own_channel;
+                ProgressLine progress(channel, messages, !request.quiet && ::isatty(::fileno(messages)) != 0);
+                tran_measured = write_transient(*circuit, system, p.writer.get(), run_report, &channel);
+            }
             else if (kind == "ac") ac_measured = write_ac(system, *p.writer, run_report);
             else write_modes(system, *p.writer, run_report);
             p.complete = true;
