@@ -226,13 +226,16 @@ NB_MODULE(_core, m) {
         .def(
             "run",
             [](const LoadedNetlist& n, const std::vector<std::pair<std::string, std::string>>& params,
-               std::optional<double> tstop, nb::object progress) {
+               std::optional<double> tstop, const std::vector<std::pair<std::string, double>>& solver_options,
+               nb::object progress) {
                 RunOptions options;
                 options.parameters = overrides_of(params);
                 options.tstop = tstop;
+                options.solver_options = solver_options;
                 return to_python(run_releasing_gil(n, options, std::move(progress)));
             },
-            "params"_a, "tstop"_a = nb::none(), "progress"_a = nb::none());
+            "params"_a, "tstop"_a = nb::none(), "options"_a = std::vector<std::pair<std::string, double>>{},
+            "progress"_a = nb::none());
 
     m.def(
         "load",

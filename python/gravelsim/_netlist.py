@@ -58,6 +58,7 @@ class Netlist:
         return list(self._core.parameters)
 
     def run(self, params: Params = None, *, tstop: Optional[float] = None,
+            options: Optional[Mapping[str, float]] = None,
             progress: Optional[Callable[[float, float, int], None]] = None) -> Result:
         """Run every analysis of the netlist with `params` replacing .param values.
 
@@ -65,11 +66,14 @@ class Netlist:
         the defaults that refer to it, as a PULSE's period). Runs release the
         GIL, so threads run simulations side by side; Ctrl-C stops a run
         within one integrator step and raises KeyboardInterrupt.
-        `progress(reached, tstop, steps)` is called every 0.25 s while the
+        `options` replace the netlist's .options values (reltol, abstol,
+        vntol, gmin, maxsteps, itl1, gminsteps, srcsteps; ValueError for
+        others). `progress(reached, tstop, steps)` is called every 0.25 s while the
         transient runs and once at its end; an exception it raises stops the
         run and propagates.
         """
-        raw = self._core.run(_pairs(params), tstop, progress)
+        opts = [(str(k), float(v)) for k, v in (options or {}).items()]
+        raw = self._core.run(_pairs(params), tstop, opts, progress)
         result = Result(raw)
         _warn(result.warnings)
         return result

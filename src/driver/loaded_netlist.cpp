@@ -1,6 +1,8 @@
 #include "gravelsim/driver/loaded_netlist.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -92,6 +94,43 @@ Elaborated elaborate_with(const LoadedNetlist::State& state, const std::vector<O
         e.diags.error(state.parsed.title_loc, "nothing to run: the netlist has no .tran, .ac, .op or .modes card");
     if (e.diags.has_errors()) throw_bad_input(e.diags, e.sources);
     return e;
+}
+
+// As the .options card reads them (analysis_cards.cpp), from a caller instead.
+void apply_solver_options(const std::vector<std::pair<std::string, double>>& given, SolverOptions& o) {
+    for (const auto& [written, value] : given) {
+        std::string key = written;
+        std::transform(key.begin(), key.end(), key.begin(), [](unsigned char c) { return std::tolower(c); });
+        if (!(value > 0) || !std::isfinite(value))
+            throw std::invalid_argument(fmt::format("option '{}' must be positive and finite, got {}", written, value));
+        const bool count = key == "maxsteps" || key == "itl1" || key == "gminsteps" || key == "srcsteps";
+        if (count && (value != std::floor(value) || value > 1e15))
+            throw std::invalid_argument(fmt::format("option '{}' must be a whole number, got {}", written, value));
+        if (key == "reltol") {
+            if (value >= 1) throw std::invalid_argument("reltol must be below 1");
+            o.reltol = value;
+        } else if (key == "abstol") {
+            o.abstol = value;
+            o.abstol_given = true;
+        } else if (key == "vntol") {
+            o.vntol = value;
+        } else if (key == "gmin") {
+            o.gmin = value;
+        } else if (key == "maxsteps") {
+            o.max_steps = static_cast<long>(value);
+            o.max_steps_given = true;
+        } else if (key == "itl1") {
+            o.itl1 = static_cast<long>(value);
+        } else if (key == "gminsteps") {
+            o.gmin_steps = static_cast<long>(value);
+        } else if (key == "srcsteps") {
+            o.src_steps = static_cast<long>(value);
+        } else {
+            throw std::invalid_argument(fmt::format("unknown option '{}'; one of reltol, abstol, vntol, gmin, maxsteps, "
+                                                    "itl1, gminsteps, srcsteps",
+                                                    written));
+        }
+    }
 }
 
 Table table_of(MemoryTable& memory) {
@@ -192,6 +231,7 @@ RunResult LoadedNetlist::run(const RunOptions& options) const {
                                                     circuit.analysis.tran->tstart, *options.tstop));
         circuit.analysis.tran->tstop = *options.tstop;
     }
+    apply_solver_options(options.solver_options, circuit.analysis.options);
     MessageCapture messages;
     RunReport report{messages.file(), false};
     throw_if_stopped(options.stop);

@@ -96,3 +96,16 @@ def test_the_study_example_script_runs_and_draws_its_figures(root, tmp_path):
     for name in ("zc_speeds.png", "zc_peaks.png"):
         assert (tmp_path / name).stat().st_size > 10000
     assert "zc_max" in done.stdout
+
+
+def test_options_change_the_run_as_an_options_card_does(root, cli, tmp_path):
+    source = root / "netlists/halfcar_passive.net"
+    text = source.read_text().replace(".tran 0.5m 10", ".tran 0.5m 10\n.options reltol=1e-5 abstol=1e-9")
+    edited = tmp_path / "tight.net"
+    edited.write_text(text)
+    run_cli(cli, "run", edited, "-o", tmp_path / "tight.csv")
+    tight = gravelsim.load(source).run(options={"reltol": 1e-5, "abstol": 1e-9})
+    assert np.array_equal(read_csv(tmp_path / "tight.csv")[1], tight.values)
+    assert not np.array_equal(tight.values, gravelsim.load(source).run().values)
+    with pytest.raises(ValueError, match="unknown option 'reltoll'"):
+        gravelsim.load(source).run(options={"reltoll": 1e-5})

@@ -63,6 +63,9 @@ struct Override {
 
 struct RunOptions {
     std::vector<Override> parameters;
+    // .options values replacing the netlist's: reltol, abstol, vntol, gmin,
+    // maxsteps, itl1, gminsteps, srcsteps (positive; counts whole numbers).
+    std::vector<std::pair<std::string, double>> solver_options;
     std::optional<double> tstop;        // replaces the .tran stop time
     const StopRequest* stop = nullptr;  // honoured at every integrator step
 };
