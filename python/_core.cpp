@@ -202,8 +202,10 @@ NB_MODULE(_core, m) {
         .def_ro("severity", &gravelsim::api::Diagnostic::severity)
         .def_ro("message", &gravelsim::api::Diagnostic::message)
         .def("__repr__", [](const gravelsim::api::Diagnostic& d) {
-            return d.file + ":" + std::to_string(d.line) + ":" + std::to_string(d.column) + ": " + d.severity + ": " +
-                   d.message;
+            const std::string where = d.line == 0 ? std::string()
+                                                  : d.file + ":" + std::to_string(d.line) + ":" +
+                                                        std::to_string(d.column) + ": ";
+            return where + d.severity + ": " + d.message;
         });
 
     auto* types = new ErrorTypes{
