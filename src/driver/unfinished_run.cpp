@@ -6,7 +6,7 @@ namespace gravelsim {
 namespace {
 
 std::string where(const PlannedTable& table) {
-    return table.path ? "'" + table.path->string() + "'" : "standard output";
+    return table.path ? fmt::format("'{}'", table.path->string()) : std::string("standard output");
 }
 
 }  // namespace

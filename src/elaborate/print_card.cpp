@@ -123,7 +123,10 @@ private:
 
 std::string call_header(const netlist::Item& item) {
     std::string header = to_lower(item.name) + "(";
-    for (std::size_t i = 0; i < item.args.size(); ++i) header += (i ? "," : "") + to_lower(item.args[i].text);
+    for (std::size_t i = 0; i < item.args.size(); ++i) {
+        if (i > 0) header += ',';
+        header += to_lower(item.args[i].text);
+    }
     return header + ")";
 }
 

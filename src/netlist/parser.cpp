@@ -35,7 +35,7 @@ void Parser::parse_top(std::uint32_t file) {
 }
 
 void Parser::run_pass(std::uint32_t file) {
-    includes_.push_back({file_identity(sources_.path(file)), sources_.path(file)});
+    includes_.push_back({file_identity(sources_.path(file)), sources_.path(file), std::nullopt});
     parse_body(file, true, std::nullopt);
     includes_.pop_back();
 }
