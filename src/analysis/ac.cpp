@@ -80,6 +80,7 @@ void run_ac(const MnaSystem& system, const AcSpec& spec, AcSink& sink) {
         for (const auto& e : system.circuit().elements()) {
             if (const FrequencyTerms* terms = e->frequency_terms()) {
                 terms->ac_entries(omega, extra);
+                terms->small_signal_entries(extra);
                 terms->add_ac_sources(omega, b);
             }
         }

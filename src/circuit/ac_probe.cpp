@@ -76,10 +76,12 @@ AcProbePtr make_node_ac_probe(AcQuantity quantity, AcPart part, Unknown a, Unkno
 }
 
 AcProbePtr make_current_ac_probe(const Element& element, AcPart part) {
+    // Known in AC otherwise than as its linear signal (a delayed actuator, a
+    // resistor with its own AC resistance): that first.
+    if (const FrequencyTerms* terms = element.frequency_terms(); terms != nullptr && terms->has_ac_current())
+        return std::make_unique<ElementAcProbe>(element, part);
     auto signal = element.linear_current();
     if (signal) return std::make_unique<CurrentAcProbe>(element, std::move(*signal), part);
-    // Not a function of the present state, but known in AC (a delayed actuator).
-    if (const FrequencyTerms* terms = element.frequency_terms(); terms != nullptr && terms->has_ac_current()) return std::make_unique<ElementAcProbe>(element, part);
     return nullptr;
 }
 

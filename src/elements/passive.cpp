@@ -10,11 +10,28 @@
 namespace gravelsim::elements {
 namespace {
 
-// Stored as a conductance so a damper of b = 0 (no damping) is exact.
-class Resistor final : public Element {
+// Stored as a conductance so a damper of b = 0 (no damping) is exact. With
+// ngspice's ac= the small-signal analysis sees another conductance.
+class Resistor final : public Element, public FrequencyTerms {
 public:
-    Resistor(std::string name, SourceLoc loc, Unknown a, Unknown b, double g, const char* kind)
-        : Element(std::move(name), loc), a_(a), b_(b), g_(g), kind_(kind) {}
+    Resistor(std::string name, SourceLoc loc, Unknown a, Unknown b, double g, const char* kind,
+             std::optional<double> g_ac = std::nullopt)
+        : Element(std::move(name), loc), a_(a), b_(b), g_(g), g_ac_(g_ac), kind_(kind) {}
+    const FrequencyTerms* frequency_terms() const override { return g_ac_ ? this : nullptr; }
+    void small_signal_entries(std::vector<Entry>& out) const override {
+        const double dg = *g_ac_ - g_;
+        if (a_ != ground) out.push_back({a_, a_, dg});
+        if (b_ != ground) out.push_back({b_, b_, dg});
+        if (a_ != ground && b_ != ground) {
+            out.push_back({a_, b_, -dg});
+            out.push_back({b_, a_, -dg});
+        }
+    }
+    bool has_ac_current() const override { return g_ac_.has_value(); }
+    Complex ac_current(double, std::span<const Complex> x) const override {
+        auto at = [&](Unknown u) { return u == ground ? Complex{} : x[static_cast<std::size_t>(u)]; };
+        return *g_ac_ * (at(a_) - at(b_));
+    }
     const char* kind() const override { return kind_; }
     void stamp(Stamper& s) const override { s.conductance(a_, b_, g_); }
     void describe_topology(TopologyGraph& g) const override { g.dc_path(a_, b_, *this); }
@@ -27,6 +44,7 @@ public:
 private:
     Unknown a_, b_;
     double g_;
+    std::optional<double> g_ac_;
     const char* kind_;
 };
 
@@ -114,22 +132,26 @@ std::unique_ptr<Element> make_inductor(std::string name, SourceLoc loc, Unknown 
 
 std::unique_ptr<Element> build_resistor(CardReader& reader) {
     auto t = read_two_terminal(reader, PassiveKind::resistor);
-    if (const netlist::Item* ac = reader.find_option("ac")) {
-        reader.error(ac->name_loc, fmt::format("{}: ac= (a resistance for .ac alone) is not supported; the .ac "
-                                               "analysis uses the resistance itself",
-                                               reader.context().qualified(reader.name())));
-        reader.option_text("ac");
-        return nullptr;
-    }
-    bool clean = reader.finish(passive_options(PassiveKind::resistor));
+    std::vector<std::string> known = passive_options(PassiveKind::resistor);
+    known.emplace_back("ac");
+    bool clean = reader.finish(known);
     if (!t || !clean || !check_nonzero(reader, t->value, "resistance")) return nullptr;
-    if (!std::isfinite(1.0 / t->value)) {
-        reader.error(reader.loc(), fmt::format("{}: resistance {} is too small: its conductance overflows",
-                                               reader.context().qualified(reader.name()), t->value));
-        return nullptr;
+    auto conductance_of = [&](double r, const char* what) -> std::optional<double> {
+        if (std::isfinite(1.0 / r)) return 1.0 / r;
+        reader.error(reader.loc(), fmt::format("{}: {} {} is too small: its conductance overflows",
+                                               reader.context().qualified(reader.name()), what, r));
+        return std::nullopt;
+    };
+    auto g = conductance_of(t->value, "resistance");
+    if (!g) return nullptr;
+    std::optional<double> g_ac;
+    if (t->ac_value) {
+        if (!check_nonzero(reader, *t->ac_value, "ac resistance")) return nullptr;
+        g_ac = conductance_of(*t->ac_value, "ac resistance");
+        if (!g_ac) return nullptr;
     }
-    return make_conductance(reader.context().qualified(reader.name()), reader.loc(), t->a, t->b, 1.0 / t->value,
-                            "resistor");
+    return std::make_unique<Resistor>(reader.context().qualified(reader.name()), reader.loc(), t->a, t->b, *g,
+                                      "resistor", g_ac);
 }
 
 std::unique_ptr<Element> build_capacitor(CardReader& reader) {

@@ -168,7 +168,13 @@ std::optional<TwoTerminal> read_two_terminal(CardReader& reader, PassiveKind kin
             ok = false;
         }
     }
+    std::optional<double> ac_value;
+    if (kind == PassiveKind::resistor && reader.find_option("ac") != nullptr) {
+        ac_value = reader.option("ac");
+        ok = ok && ac_value.has_value();
+    }
     if (ok && value) *value *= *factor;
+    if (ok && ac_value) *ac_value *= *factor;
     for (const char* name : {"scale", "m"}) {
         if (reader.find_option(name) == nullptr) continue;
         auto f = reader.option(name);
@@ -182,10 +188,11 @@ std::optional<TwoTerminal> read_two_terminal(CardReader& reader, PassiveKind kin
                                      *f));
             return std::nullopt;
         }
-        if (value) *value = std::string_view(name) == "m" && t.m_divides ? *value / *f : *value * *f;
+        for (std::optional<double>* v : {&value, &ac_value})
+            if (*v) **v = std::string_view(name) == "m" && t.m_divides ? **v / *f : **v * *f;
     }
     if (!a || !b || !ok || !value) return std::nullopt;
-    return TwoTerminal{*a, *b, *value};
+    return TwoTerminal{*a, *b, *value, ac_value};
 }
 
 }  // namespace gravelsim::elements

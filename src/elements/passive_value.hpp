@@ -14,6 +14,9 @@ enum class PassiveKind { resistor, capacitor, inductor };
 struct TwoTerminal {
     Unknown a, b;
     double value;
+    // A resistor's ac= (its resistance in .ac alone), with the same
+    // temperature, scale= and m= factors as the value.
+    std::optional<double> ac_value;
 };
 
 // Reads the nodes and the value; the caller reads its own options (IC=) and

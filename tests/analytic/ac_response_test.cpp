@@ -62,6 +62,26 @@ TEST(AcRc, LowPass_EveryVoltageProbeMatchesTransferFunction) {
     EXPECT_NEAR(corner.rows[0][2], -pi / 4, phase_tolerance);
 }
 
+// ngspice's ac=: the resistor is 1 kohm for the operating point and 3 kohm
+// in .ac, so the low-pass corner is at 1/(2 pi 3k C), and i(r1) in AC is
+// its AC conductance times the voltage across it.
+TEST(AcRc, ResistorAcValue_SetsTheSmallSignalResistanceAndCurrent) {
+    const double r_ac = 3e3, c = 1e-6;
+    Table t = ac_table("RC with an AC resistance\n"
+                       "V1 in 0 DC 1 AC 1\n"
+                       "R1 in out 1k ac=3k\n"
+                       "C1 out 0 1u\n"
+                       ".ac dec 10 1 1meg\n"
+                       ".print ac vm(out) vp(out) im(r1) ip(r1)\n");
+    ASSERT_EQ(t.rows.size(), 6u * 10u + 1u);
+    for (std::size_t k = 0; k < t.rows.size(); ++k) {
+        const double w = 2 * pi * t.rows[k][0];
+        const Complex h = 1.0 / Complex(1.0, w * r_ac * c);
+        expect_phasor(t, k, "vm(out)", "vp(out)", h);
+        expect_phasor(t, k, "im(r1)", "ip(r1)", (1.0 - h) / r_ac);
+    }
+}
+
 TEST(AcRc, SourceMagnitudeAndPhase_ScaleTheResponse) {
     // AC 2 30: a phasor 2 e^{j 30 deg}; the response scales with it.
     const double r = 1e3, c = 1e-6;

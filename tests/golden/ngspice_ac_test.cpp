@@ -98,6 +98,7 @@ TEST_P(NgspiceAc, SameFrequenciesAndResponse) {
 INSTANTIATE_TEST_SUITE_P(GoldenAc, NgspiceAc,
                          ::testing::Values(AcCrossCheck{"rc_ac.cir", "dec 10 1 1meg"},
                                            AcCrossCheck{"rc_ac_keywords.cir", "dec 10 1 1meg"},
+                                           AcCrossCheck{"resistor_ac_value.cir", "dec 10 1 1meg"},
                                            AcCrossCheck{"rlc_ac.cir", "oct 8 10 100k"},
                                            AcCrossCheck{"halfcar_ac.cir", "lin 200 0.05 10"}),
                          [](const auto& info) {

@@ -25,6 +25,9 @@ public:
     // -gain e^{-j omega tau}). At omega = 0 they are the DC operating point's
     // as well, where u(t - tau) = u(t) and only their real parts enter.
     virtual void ac_entries(double /*omega*/, std::vector<Entry>& /*out*/) const {}
+    // Entries of the small-signal matrix alone, never of an operating point:
+    // a resistor's ac= resistance, as the difference of its two conductances.
+    virtual void small_signal_entries(std::vector<Entry>& /*out*/) const {}
     // The source phasors (AC mag [phase]) added into b.
     virtual void add_ac_sources(double /*omega*/, std::span<Complex> /*b*/) const {}
     // The phasor of an independent source's own current (what a sensor on it reads in AC).
