@@ -96,41 +96,22 @@ Elaborated elaborate_with(const LoadedNetlist::State& state, const std::vector<O
     return e;
 }
 
-// As the .options card reads them (analysis_cards.cpp), from a caller instead.
+// As the .options card sets them (set_solver_option), from a caller instead;
+// maxrows is left out: the rows are counted when the netlist is elaborated.
 void apply_solver_options(const std::vector<std::pair<std::string, double>>& given, SolverOptions& o) {
     for (const auto& [written, value] : given) {
         std::string key = written;
         std::transform(key.begin(), key.end(), key.begin(), [](unsigned char c) { return std::tolower(c); });
-        if (!(value > 0) || !std::isfinite(value))
-            throw std::invalid_argument(fmt::format("option '{}' must be positive and finite, got {}", written, value));
-        const bool count = key == "maxsteps" || key == "itl1" || key == "gminsteps" || key == "srcsteps";
-        if (count && (value != std::floor(value) || value > 1e15))
-            throw std::invalid_argument(fmt::format("option '{}' must be a whole number, got {}", written, value));
-        if (key == "reltol") {
-            if (value >= 1) throw std::invalid_argument("reltol must be below 1");
-            o.reltol = value;
-        } else if (key == "abstol") {
-            o.abstol = value;
-            o.abstol_given = true;
-        } else if (key == "vntol") {
-            o.vntol = value;
-        } else if (key == "gmin") {
-            o.gmin = value;
-        } else if (key == "maxsteps") {
-            o.max_steps = static_cast<long>(value);
-            o.max_steps_given = true;
-        } else if (key == "itl1") {
-            o.itl1 = static_cast<long>(value);
-        } else if (key == "gminsteps") {
-            o.gmin_steps = static_cast<long>(value);
-        } else if (key == "srcsteps") {
-            o.src_steps = static_cast<long>(value);
-        } else {
+        if (!is_solver_option(key) || key == "maxrows")
             throw std::invalid_argument(fmt::format("unknown option '{}'; one of reltol, abstol, vntol, gmin, maxsteps, "
                                                     "itl1, gminsteps, srcsteps",
                                                     written));
-        }
+        if (!std::isfinite(value))
+            throw std::invalid_argument(fmt::format("option '{}' must be positive and finite, got {}", written, value));
+        if (std::string problem = set_solver_option(o, key, value); !problem.empty())
+            throw std::invalid_argument(problem);
     }
+    if (o.reltol >= 1) throw std::invalid_argument("reltol must be below 1");
 }
 
 Table table_of(MemoryTable& memory) {

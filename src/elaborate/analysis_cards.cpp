@@ -13,8 +13,6 @@ namespace gravelsim {
 namespace {
 
 // ngspice cards that change nothing gravelsim computes.
-// Largest maxsteps= or maxrows= accepted; far beyond any run that finishes.
-constexpr double max_count_option = 1e15;
 
 bool is_ignored_card(const std::string& command) {
     static const char* ignored[] = {"save", "temp", "plot", "width", "probe", "global",
@@ -373,46 +371,13 @@ void Elaborator::read_options(const netlist::DotCard& card) {
             else if (v) diags_.error(item.value.loc, "wavelength must be positive");
             continue;
         }
-        double* target = key == "reltol" ? &o.reltol
-                         : key == "abstol" ? &o.abstol
-                         : key == "vntol"  ? &o.vntol
-                         : key == "gmin"   ? &o.gmin
-                                           : nullptr;
-        const bool count = key == "maxsteps" || key == "maxrows" || key == "itl1" || key == "gminsteps" ||
-                           key == "srcsteps";
-        if (target == nullptr && !count) {
+        if (!is_solver_option(key)) {
             diags_.warning(item.name_loc, fmt::format("option '{}' is not used by gravelsim; ignored", item.name));
             continue;
         }
         auto v = evaluate_value(item.value, globals_, diags_);
         if (!v) continue;
-        if (*v <= 0) {
-            diags_.error(item.value.loc, fmt::format("option '{}' must be positive", key));
-            continue;
-        }
-        if (count) {
-            // Counts convert to integers: a fraction or 1e30 would not survive the conversion.
-            if (*v != std::floor(*v) || *v > max_count_option) {
-                diags_.error(item.value.loc,
-                             fmt::format("option '{}' must be a whole number no larger than {:g}", key, max_count_option));
-                continue;
-            }
-            if (key == "maxsteps") {
-                o.max_steps = static_cast<long>(*v);
-                o.max_steps_given = true;
-            } else if (key == "itl1") {
-                o.itl1 = static_cast<long>(*v);
-            } else if (key == "gminsteps") {
-                o.gmin_steps = static_cast<long>(*v);
-            } else if (key == "srcsteps") {
-                o.src_steps = static_cast<long>(*v);
-            } else {
-                o.max_rows = static_cast<std::size_t>(*v);
-            }
-            continue;
-        }
-        *target = *v;
-        if (key == "abstol") o.abstol_given = true;
+        if (std::string problem = set_solver_option(o, key, *v); !problem.empty()) diags_.error(item.value.loc, problem);
     }
     if (o.reltol >= 1.0) diags_.error(card.loc, "reltol must be below 1");
 }

@@ -2,6 +2,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gravelsim/circuit/stamp.hpp"
@@ -52,6 +53,14 @@ struct SolverOptions {
     long gmin_steps = 10; // gmin stepping: the most steps from 1e-3 down to gmin
     long src_steps = 10;  // source stepping: steps of the first ramp
 };
+
+// The numeric options .options sets (reltol abstol vntol gmin maxsteps maxrows
+// itl1 gminsteps srcsteps), `key` in lower case: whether it is one, and
+// setting one, with an empty string or the reason `value` is refused (not
+// positive; a count not a whole number). One rule for the .options card and
+// for a caller of the library (solver_options.cpp).
+bool is_solver_option(std::string_view key);
+std::string set_solver_option(SolverOptions& o, std::string_view key, double value);
 
 // .ac dec|oct|lin N FSTART FSTOP (ngspice syntax).
 struct AcSpec {
