@@ -63,11 +63,19 @@ private:
     std::vector<double> values_;
 };
 
+void warn(const RunReport& report, const std::string& warning) {
+    if (report.warnings != nullptr) report.warnings->push_back(warning);
+    else if (report.messages != nullptr)
+        std::fputs(fmt::format("gravelsim: warning: {}\n", warning).c_str(), report.messages);
+}
+
 // Failed measurements name their card; the run goes on, as in ngspice.
 std::vector<double> reported(const MeasurementRecorder::Outcomes& outcomes, const RunReport& report) {
-    if (report.messages != nullptr)
-        for (const auto& failure : outcomes.failures)
-            std::fputs(fmt::format("{}; its result is nan (failed)\n", failure).c_str(), report.messages);
+    for (const auto& failure : outcomes.failures) {
+        const std::string text = fmt::format("{}; its result is nan (failed)", failure);
+        if (report.warnings != nullptr) report.warnings->push_back(text);
+        else if (report.messages != nullptr) std::fputs((text + "\n").c_str(), report.messages);
+    }
     return outcomes.values;
 }
 
@@ -81,8 +89,7 @@ std::string node_name(const Circuit& circuit, Unknown u) {
 void write_operating_point(const MnaSystem& system, TableWriter& writer, const RunReport& report) {
     const Circuit& circuit = system.circuit();
     HeldOperatingPoint op = solve_held_operating_point(system, circuit.analysis.initial_conditions, 0.0);
-    if (report.messages != nullptr)
-        for (const auto& w : op.warnings) std::fputs(fmt::format("gravelsim: warning: {}\n", w).c_str(), report.messages);
+    for (const auto& w : op.warnings) warn(report, w);
     std::vector<double> x = std::move(op.x);
     writer.write_header({"quantity", "value"});
     SolutionView view{0.0, x, {}, {}};
@@ -122,12 +129,9 @@ std::vector<double> write_transient(Circuit& circuit, const MnaSystem& system, T
         throw;
     }
     if (pipeline) pipeline->finish();
-    if (report.messages != nullptr) {
-        for (const auto& warning : stats.warnings)
-            std::fputs(fmt::format("gravelsim: warning: {}\n", warning).c_str(), report.messages);
-        if (report.print_stats)
-            for (const auto& note : stats.notes) std::fputs(fmt::format("gravelsim: {}\n", note).c_str(), report.messages);
-    }
+    for (const auto& warning : stats.warnings) warn(report, warning);
+    if (report.messages != nullptr && report.print_stats)
+        for (const auto& note : stats.notes) std::fputs(fmt::format("gravelsim: {}\n", note).c_str(), report.messages);
     if (report.print_stats) {
         std::fputs(fmt::format("gravelsim: {} unknowns, {} solver, {} steps, {} residuals, {} Jacobians, {} error-test "
                                "failures, {} rows\n",
@@ -198,6 +202,7 @@ void write_modes(const MnaSystem& system, TableWriter& writer, const RunReport& 
         values = {m.natural_hz, m.damped_hz, m.damping_ratio};
         for (Unknown u : nodes) values.push_back(m.shape[static_cast<std::size_t>(u)]);
         writer.write_row(static_cast<double>(k + 1), values);
+        if (report.messages == nullptr) continue;  // the table alone (the library's in-memory front end)
         std::string shape;
         for (Unknown u : nodes)
             shape += fmt::format("{}{} {:+.3f}", shape.empty() ? "" : ", ", node_name(circuit, u), m.shape[static_cast<std::size_t>(u)]);
@@ -206,6 +211,7 @@ void write_modes(const MnaSystem& system, TableWriter& writer, const RunReport& 
                        .c_str(),
                    report.messages);
     }
+    if (report.messages == nullptr) return;
     for (const BodyRide& ride : ride_summary(system, modes))
         for (const std::string& line : describe_ride(ride, circuit, modes))
             std::fputs(fmt::format("gravelsim: {}\n", line).c_str(), report.messages);

@@ -1,6 +1,8 @@
 #pragma once
 // Internal to the library front ends (driver, api): each analysis run into its own table.
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "gravelsim/analysis/stop_request.hpp"
 #include "gravelsim/circuit/circuit.hpp"
@@ -12,6 +14,9 @@ namespace gravelsim {
 struct RunReport {
     std::FILE* messages;
     bool print_stats;
+    // Where given, warnings (and failed measurements) are collected here, one
+    // message each, instead of printed: the library's in-memory front end.
+    std::vector<std::string>* warnings = nullptr;
 };
 
 // Each throws SimulationError when its analysis fails.

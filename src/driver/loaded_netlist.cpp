@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include <fmt/format.h>
 
@@ -122,44 +120,6 @@ Table table_of(MemoryTable& memory) {
     return t;
 }
 
-// The analyses' messages (warnings, failed measurements) are written to a
-// FILE* as in the CLI; here they are collected, one message per line.
-class MessageCapture {
-public:
-    MessageCapture() : file_(open_memstream(&buffer_, &size_)) {
-        if (file_ == nullptr) throw std::runtime_error("cannot capture the run's messages (open_memstream failed)");
-    }
-    ~MessageCapture() {
-        if (file_ != nullptr) std::fclose(file_);
-        std::free(buffer_);
-    }
-    MessageCapture(const MessageCapture&) = delete;
-    MessageCapture& operator=(const MessageCapture&) = delete;
-    [[nodiscard]] std::FILE* file() const { return file_; }
-    // The lines written so far that carry a warning or a failed measurement.
-    [[nodiscard]] std::vector<std::string> warnings() {
-        std::fflush(file_);
-        std::vector<std::string> out;
-        std::string text(buffer_ != nullptr ? buffer_ : "", size_);
-        std::size_t start = 0;
-        while (start < text.size()) {
-            std::size_t end = text.find('\n', start);
-            if (end == std::string::npos) end = text.size();
-            std::string line = text.substr(start, end - start);
-            const std::string prefix = "gravelsim: warning: ";
-            if (line.starts_with(prefix)) out.push_back(line.substr(prefix.size()));
-            else if (line.find("its result is nan (failed)") != std::string::npos) out.push_back(line);
-            start = end + 1;
-        }
-        return out;
-    }
-
-private:
-    char* buffer_ = nullptr;
-    std::size_t size_ = 0;
-    std::FILE* file_;
-};
-
 }  // namespace
 
 LoadedNetlist LoadedNetlist::from_file(const std::filesystem::path& path, const std::vector<Override>& parameters) {
@@ -213,8 +173,7 @@ RunResult LoadedNetlist::run(const RunOptions& options) const {
         circuit.analysis.tran->tstop = *options.tstop;
     }
     apply_solver_options(options.solver_options, circuit.analysis.options);
-    MessageCapture messages;
-    RunReport report{messages.file(), false};
+    RunReport report{nullptr, false, &result.warnings};
     throw_if_stopped(options.stop);
     MnaSystem system(circuit);
     const AnalysisSpec& spec = circuit.analysis;
@@ -243,7 +202,6 @@ RunResult LoadedNetlist::run(const RunOptions& options) const {
         result.measurements.push_back({circuit.measurements[i].name, tran_measured[i]});
     for (std::size_t i = 0; i < ac_measured.size() && i < circuit.ac_measurements.size(); ++i)
         result.measurements.push_back({circuit.ac_measurements[i].name, ac_measured[i]});
-    for (auto& w : messages.warnings()) result.warnings.push_back(std::move(w));
     return result;
 }
 
