@@ -10,6 +10,18 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 
+# A damped oscillator with 3e6 rows, several seconds of integration: long
+# enough to interrupt, to watch progress and to see the CLI's progress line.
+LONG_RUN = """long run
+V1 in 0 SIN(0 1 1k)
+R1 in a 10
+L1 a b 1m
+C1 b 0 1u
+.tran 1u 3
+.print tran v(b)
+.end
+"""
+
 
 @pytest.fixture(scope="session")
 def root():

@@ -8,17 +8,8 @@ import subprocess
 import pytest
 
 import gravelsim
+from conftest import LONG_RUN as LONG
 
-# About 2 s of integration: long enough for the CLI's line (after 1 s).
-LONG = """long run
-V1 in 0 SIN(0 1 1k)
-R1 in a 10
-L1 a b 1m
-C1 b 0 1u
-.tran 1u 3
-.print tran v(b)
-.end
-"""
 
 
 def test_the_callback_sees_the_run_advance_and_finish():

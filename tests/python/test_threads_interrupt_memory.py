@@ -11,17 +11,8 @@ import numpy as np
 import pytest
 
 import gravelsim
+from conftest import LONG_RUN as LONG
 
-# A long run: 1e6 rows of a damped oscillator, several seconds of integration.
-LONG = """long run
-V1 in 0 SIN(0 1 1k)
-R1 in a 10
-L1 a b 1m
-C1 b 0 1u
-.tran 1u 2
-.print tran v(b)
-.end
-"""
 
 
 def test_two_threads_give_the_serial_results(root):
