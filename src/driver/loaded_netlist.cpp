@@ -123,28 +123,30 @@ Table table_of(MemoryTable& memory) {
 }  // namespace
 
 LoadedNetlist LoadedNetlist::from_file(const std::filesystem::path& path, const std::vector<Override>& parameters) {
-    auto state = std::make_shared<State>();
-    state->name = path.string();
-    state->parameters = parameters;
-    Diagnostics diags;
-    state->parsed = netlist::parse_file(path, state->sources, diags);
-    if (diags.has_errors()) throw_bad_input(diags, state->sources);
-    LoadedNetlist loaded(state);
-    (void)elaborate_with(*state, {});  // every elaboration error at load time
-    return loaded;
+    return checked(path.string(), parameters, [&](SourceManager& sources, Diagnostics& diags) {
+        return netlist::parse_file(path, sources, diags);
+    });
 }
 
 LoadedNetlist LoadedNetlist::from_text(const std::string& text, const std::string& name,
                                        const std::vector<Override>& parameters) {
+    return checked(name, parameters, [&](SourceManager& sources, Diagnostics& diags) {
+        return netlist::parse_text(name, text, sources, diags);
+    });
+}
+
+// Parsed, then elaborated once so that every error in the netlist is raised at load time.
+LoadedNetlist LoadedNetlist::checked(
+    std::string name, const std::vector<Override>& parameters,
+    const std::function<netlist::Netlist(SourceManager&, Diagnostics&)>& parse) {
     auto state = std::make_shared<State>();
-    state->name = name;
+    state->name = std::move(name);
     state->parameters = parameters;
     Diagnostics diags;
-    state->parsed = netlist::parse_text(name, text, state->sources, diags);
+    state->parsed = parse(state->sources, diags);
     if (diags.has_errors()) throw_bad_input(diags, state->sources);
-    LoadedNetlist loaded(state);
     (void)elaborate_with(*state, {});
-    return loaded;
+    return LoadedNetlist(state);
 }
 
 const std::string& LoadedNetlist::name() const { return state_->name; }

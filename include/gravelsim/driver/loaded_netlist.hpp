@@ -5,6 +5,7 @@
 // elaboration, analyses and rows), so the numbers are the CSV's.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -12,6 +13,14 @@
 #include <vector>
 
 #include "gravelsim/analysis/stop_request.hpp"
+
+namespace gravelsim {
+class Diagnostics;
+class SourceManager;
+namespace netlist {
+struct Netlist;
+}
+}  // namespace gravelsim
 
 namespace gravelsim::api {
 
@@ -90,6 +99,8 @@ public:
 
 private:
     explicit LoadedNetlist(std::shared_ptr<const State> state) : state_(std::move(state)) {}
+    static LoadedNetlist checked(std::string name, const std::vector<Override>& parameters,
+                                 const std::function<netlist::Netlist(SourceManager&, Diagnostics&)>& parse);
     std::shared_ptr<const State> state_;
 };
 
