@@ -45,24 +45,33 @@ if(GRAVELSIM_WITH_MPI)
 else()
   list(FILTER GRAVELSIM_SOURCES EXCLUDE REGEX "/src/driver/sweep_ranks_mpi\\.cpp$")
 endif()
-add_library(gravelsim_core STATIC ${GRAVELSIM_SOURCES})
-target_include_directories(gravelsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_options(gravelsim_core PRIVATE -Wall -Wextra -Wpedantic)
-target_compile_definitions(gravelsim_core PUBLIC GRAVELSIM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gravelsim_core PUBLIC
-  Eigen3::Eigen fmt::fmt
+list(FILTER GRAVELSIM_SOURCES EXCLUDE REGEX "/src/fmi/")
+# The library's objects, position-independent so that the FMU runtime (a
+# shared object) links the same objects as the executable; fmt header-only,
+# so that nothing of fmt's is left for the loader to find.
+add_library(gravelsim_objects OBJECT ${GRAVELSIM_SOURCES})
+set_target_properties(gravelsim_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(gravelsim_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  $<TARGET_PROPERTY:SUNDIALS::idas_shared,INTERFACE_INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:SUNDIALS::KLU,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_options(gravelsim_objects PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(gravelsim_objects PUBLIC GRAVELSIM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(gravelsim_objects PUBLIC Eigen3::Eigen fmt::fmt-header-only)
+# Linking the object library puts its objects into this archive (CMake links
+# an object library's objects into the targets that link it directly).
+add_library(gravelsim_core STATIC)
+target_link_libraries(gravelsim_core PUBLIC gravelsim_objects
   SUNDIALS::idas_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared)
 if(GRAVELSIM_WITH_MPI)
-  target_link_libraries(gravelsim_core PUBLIC MPI::MPI_CXX)
-  target_compile_definitions(gravelsim_core PUBLIC GRAVELSIM_WITH_MPI=1)
+  target_link_libraries(gravelsim_objects PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(gravelsim_objects PUBLIC GRAVELSIM_WITH_MPI=1)
 endif()
 
 # The Python package's one binding file over the same library (pyproject.toml,
 # python/gravelsim); the module links the library in.
 if(GRAVELSIM_PYTHON)
-  set_target_properties(gravelsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
   find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
   execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                   OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
@@ -72,10 +81,66 @@ if(GRAVELSIM_PYTHON)
   install(TARGETS _core LIBRARY DESTINATION gravelsim)
 endif()
 
+# FMU export (gravelsim fmu, docs/fmi.md). The runtime is the shared object
+# every exported FMU carries: the library's objects with SUNDIALS and KLU
+# linked statically, so that an FMU needs nothing but the C and C++ runtime;
+# only the FMI entry points are exported. The FMI headers come from FMPy's
+# wheel in the project's .venv (tools/python-env), never from this tree.
+option(GRAVELSIM_FMU "Build the FMU runtime and gravelsim fmu (needs FMPy's FMI headers and libzip)" ON)
+set(GRAVELSIM_FMU_BUILT OFF)
+if(GRAVELSIM_FMU AND NOT GRAVELSIM_PYTHON AND NOT GRAVELSIM_SANITIZE AND NOT GRAVELSIM_FUZZ)
+  file(GLOB GRAVELSIM_FMPY_CODE "${CMAKE_CURRENT_SOURCE_DIR}/.venv/lib/python3*/site-packages/fmpy/c-code")
+  find_path(GRAVELSIM_FMI_INCLUDE fmi2Functions.h HINTS ${GRAVELSIM_FMPY_CODE}
+            DOC "Directory with the FMI 2.0 headers (FMPy's fmpy/c-code)")
+  # Debian's libzip CMake package names tools that libzip-dev does not install: find the library itself.
+  find_library(GRAVELSIM_LIBZIP NAMES zip)
+  find_path(GRAVELSIM_LIBZIP_INCLUDE zip.h)
+  set(GRAVELSIM_FMU_STATIC_LIBS sundials_idas sundials_sunlinsolklu sundials_sunlinsoldense sundials_sunmatrixsparse
+      sundials_sunmatrixdense sundials_nvecserial sundials_generic klu btf amd colamd suitesparseconfig)
+  set(GRAVELSIM_FMU_ARCHIVES "")
+  set(GRAVELSIM_FMU_MISSING "")
+  foreach(lib IN LISTS GRAVELSIM_FMU_STATIC_LIBS)
+    find_library(GRAVELSIM_STATIC_${lib} NAMES lib${lib}.a)
+    if(GRAVELSIM_STATIC_${lib})
+      list(APPEND GRAVELSIM_FMU_ARCHIVES ${GRAVELSIM_STATIC_${lib}})
+    else()
+      list(APPEND GRAVELSIM_FMU_MISSING lib${lib}.a)
+    endif()
+  endforeach()
+  if(NOT GRAVELSIM_FMI_INCLUDE)
+    message(STATUS "FMI headers not found (tools/python-env installs FMPy into .venv): gravelsim fmu is not built")
+  elseif(NOT GRAVELSIM_LIBZIP OR NOT GRAVELSIM_LIBZIP_INCLUDE)
+    message(STATUS "libzip not found (Debian: libzip-dev): gravelsim fmu is not built")
+  elseif(GRAVELSIM_FMU_MISSING)
+    message(STATUS "static ${GRAVELSIM_FMU_MISSING} not found: gravelsim fmu is not built")
+  else()
+    set(GRAVELSIM_FMU_BUILT ON)
+    file(GLOB GRAVELSIM_FMU_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/runtime/*.cpp)
+    add_library(gravelsim_fmi2 MODULE ${GRAVELSIM_FMU_RUNTIME_SOURCES})
+    target_include_directories(gravelsim_fmi2 PRIVATE ${GRAVELSIM_FMI_INCLUDE})
+    target_compile_options(gravelsim_fmi2 PRIVATE -Wall -Wextra -Wpedantic)
+    set_target_properties(gravelsim_fmi2 PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
+    target_link_libraries(gravelsim_fmi2 PRIVATE gravelsim_objects
+      -Wl,--start-group ${GRAVELSIM_FMU_ARCHIVES} -Wl,--end-group
+      -Wl,--no-undefined -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/runtime/exports.map -lm)
+    # Writing an FMU (modelDescription.xml, the zip) is the command line's, not the runtime's.
+    file(GLOB GRAVELSIM_FMU_EXPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/export/*.cpp)
+    add_library(gravelsim_fmu_export STATIC ${GRAVELSIM_FMU_EXPORT_SOURCES})
+    target_compile_options(gravelsim_fmu_export PRIVATE -Wall -Wextra -Wpedantic)
+    target_include_directories(gravelsim_fmu_export PRIVATE ${GRAVELSIM_LIBZIP_INCLUDE})
+    target_link_libraries(gravelsim_fmu_export PUBLIC gravelsim_core PRIVATE ${GRAVELSIM_LIBZIP})
+    target_compile_definitions(gravelsim_fmu_export PUBLIC GRAVELSIM_WITH_FMU=1)
+  endif()
+endif()
+
 file(GLOB_RECURSE GRAVELSIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(gravelsim ${GRAVELSIM_CLI_SOURCES})
 target_compile_options(gravelsim PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(gravelsim PRIVATE gravelsim_core CLI11::CLI11)
+if(GRAVELSIM_FMU_BUILT)
+  target_link_libraries(gravelsim PRIVATE gravelsim_fmu_export)
+  add_dependencies(gravelsim gravelsim_fmi2)
+endif()
 
 if(GRAVELSIM_FUZZ)
   # Netlist text -> lexer, parser, expressions, elaborator, topology check (tests/fuzz).

@@ -256,8 +256,29 @@ public:
     }
 
     TransientStats execute(const TransientStart& start, TransientSink& sink, const StopRequest* stop) {
+        begin(start, output_grid(tran_), sink, stop);
+        advance(sink, stop);
+        return finish();
+    }
+
+    // Co-simulation: rows only where the caller asks for them (advance_to),
+    // and with `stop_at_rows` no step past the last one asked, because the
+    // sources (inputs set from outside) may change there.
+    void begin_stepped(const TransientStart& start, TransientSink& sink, bool stop_at_rows) {
+        stop_at_rows_ = stop_at_rows;
+        begin(start, {0.0}, sink, nullptr);
+    }
+    void advance_to(double t, TransientSink& sink) {
+        grid_.push_back(t);
+        advance(sink, nullptr);
+    }
+    void restart_on_next_advance() { restart_due_ = true; }
+    [[nodiscard]] double last_row_time() const { return grid_.empty() ? 0.0 : grid_.back(); }
+
+private:
+    void begin(const TransientStart& start, std::vector<double> grid, TransientSink& sink, const StopRequest* stop) {
         const std::vector<double>& x0 = start.x;
-        grid_ = output_grid(tran_);
+        grid_ = std::move(grid);
         breakpoints_ = sys_.breakpoints(0.0, tran_.tstop);
         held_row_ = operating_point_row(spec_, start);
         // Delayed sources read the initial state while it is made consistent.
@@ -281,13 +302,13 @@ public:
         const bool suppress = set_error_test_mask();
         set_tolerances();
         check(IDAWFtolerances(mem, weights_callback), "IDAWFtolerances");
-        auto linear = make_linear_solver(dae_, spec_.options.solver, y_, ctx_, state_);
-        stats_.linear_solver = linear.name;
-        check(IDASetLinearSolver(mem, linear.solver->get(), linear.matrix->get()), "IDASetLinearSolver");
-        check(IDASetJacFn(mem, linear.name == "dense" ? dense_jacobian_callback : sparse_jacobian_callback),
+        linear_ = std::make_unique<LinearSolverSetup>(make_linear_solver(dae_, spec_.options.solver, y_, ctx_, state_));
+        stats_.linear_solver = linear_->name;
+        check(IDASetLinearSolver(mem, linear_->solver->get(), linear_->matrix->get()), "IDASetLinearSolver");
+        check(IDASetJacFn(mem, linear_->name == "dense" ? dense_jacobian_callback : sparse_jacobian_callback),
               "IDASetJacFn");
         check(IDASetSuppressAlg(mem, suppress ? SUNTRUE : SUNFALSE), "IDASetSuppressAlg");
-        max_steps_ = step_budget(sys_, spec_, grid_.size(), breakpoints_.size());
+        max_steps_ = step_budget(sys_, spec_, output_grid(tran_).size(), breakpoints_.size());
         check(IDASetMaxNumSteps(mem, max_steps_), "IDASetMaxNumSteps");
         // A step longer than the shortest delay would need delayed values
         // from inside the step itself, which the history does not have yet.
@@ -314,26 +335,30 @@ public:
         throw_if_stopped(stop, 0.0);
         while (next_row_ < grid_.size() && grid_[next_row_] <= 0.0) emit_current(sink, 0.0);
 
-        std::size_t next_break = 0;
-        set_stop(0.0, next_break);
-        long steps_taken = 0;
+        next_break_ = 0;
+        set_stop(0.0, next_break_);
+    }
+
+    void advance(TransientSink& sink, const StopRequest* stop) {
+        void* mem = ida_.get();
+        // Rows asked for after the step that covers them (co-simulation).
+        emit_covered(sink);
         while (next_row_ < grid_.size()) {
+            if (restart_due_) restart_here();
+            if (stop_at_rows_) stop_at_row();
             double reached = 0.0;
             int flag = IDASolve(mem, tran_.tstop, &reached, y_.get(), yp_.get(), IDA_ONE_STEP);
             if (flag < 0) fail(flag, "IDASolve");
+            reached_ = reached;
             record_history(reached, y_.data(), yp_.data());
             follow_peaks();
-            // At a corner (IDA stopped there) the rows there are the left limit.
-            const bool corner = flag == IDA_TSTOP_RETURN;
-            const double last_row = corner ? reached + corner_tolerance(tran_.tstop) : reached;
-            while (next_row_ < grid_.size() && grid_[next_row_] <= last_row)
-                emit_interpolated(sink, grid_[next_row_], corner && grid_[next_row_] >= reached - corner_tolerance(tran_.tstop),
-                                  reached);
+            last_step_at_corner_ = flag == IDA_TSTOP_RETURN && stop_is_corner_;
+            emit_covered(sink);
             // Both stops come once the step's rows are out, so a kept partial
             // table has every row up to the time reached.
             // IDASetMaxNumSteps limits the steps of one IDASolve call, and in
             // IDA_ONE_STEP mode every call is one step: the run counts them.
-            if (++steps_taken > max_steps_) {
+            if (++steps_taken_ > max_steps_) {
                 std::string reason = fmt::format("it needs more than {} steps ({}); {}", max_steps_,
                                                  spec_.options.max_steps_given ? ".options maxsteps"
                                                                                : "the run's step budget; .options maxsteps raises it",
@@ -343,40 +368,72 @@ public:
             }
             // One relaxed atomic load per step.
             step_done(stop, reached);
-            if (flag == IDA_TSTOP_RETURN && next_row_ < grid_.size()) {
-                // A source corner: restart at low order so the kink is not smeared.
-                accumulate_stats();
-                next_break = next_corner_after(breakpoints_, next_break, reached, tran_.tstop);
-                // The restart takes the sources' slopes from after the corner:
-                // at the corner itself rounding can put a waveform in the piece
-                // before it (PULSE's TD + TR, tested as t - TD < TR), and a
-                // restart with the old slope failed its first steps' error
-                // test, then went on at first order (difftest seed 11107).
-                consistent_.read_values_and_derivatives_at(right_of_corner(reached, next_stop(next_break)));
-                restart(reached, original_.values(y_.data()));
-                const double first_step = initial_step(reached);
-                consistent_.read_derivatives_at(std::nullopt);
-                previous_restart_ = reached;
-                record_history(reached, y_.data(), yp_.data());
-                check(IDAReInit(mem, reached, y_.get(), yp_.get()), "IDAReInit");
-                check(IDASetInitStep(mem, first_step), "IDASetInitStep");
-                if (quadratures_ > 0) {
-                    double tq = 0.0;
-                    check(IDAGetQuad(mem, &tq, q_.get()), "IDAGetQuad");
-                    check(IDAQuadReInit(mem, q_.get()), "IDAQuadReInit");
-                }
-                set_stop(reached, next_break);
-            }
+            // A source corner: restart at low order so the kink is not smeared
+            // (once more rows are asked for: none is needed after the last).
+            if (last_step_at_corner_) restart_due_ = true;
         }
+    }
+
+    // The rows the last step reached; at a corner (IDA stopped there) the
+    // rows there are the left limit.
+    void emit_covered(TransientSink& sink) {
+        const double tolerance = corner_tolerance(tran_.tstop);
+        const double last_row = last_step_at_corner_ ? reached_ + tolerance : reached_;
+        while (next_row_ < grid_.size() && grid_[next_row_] <= last_row)
+            emit_interpolated(sink, grid_[next_row_], last_step_at_corner_ && grid_[next_row_] >= reached_ - tolerance,
+                              reached_);
+    }
+
+    TransientStats finish() {
         accumulate_stats();
-        if (linear.name == "klu") note_repivots(sundials::klu_guard_stats(linear.solver->get()), stats_);
+        if (stats_.linear_solver == "klu") note_repivots(sundials::klu_guard_stats(linear_->solver->get()), stats_);
         if (jump_count_ > 1)
             stats_.warnings.push_back(fmt::format("the sources forced state jumps at {} instants in all (see above)",
                                                   jump_count_));
         return stats_;
     }
 
-private:
+    // The state after the corner (or the inputs' change) IDA stopped at,
+    // consistent with the sources there, and IDA restarted from it.
+    void restart_here() {
+        restart_due_ = false;
+        void* mem = ida_.get();
+        const double reached = reached_;
+        accumulate_stats();
+        next_break_ = next_corner_after(breakpoints_, next_break_, reached, tran_.tstop);
+        // The restart takes the sources' slopes from after the corner:
+        // at the corner itself rounding can put a waveform in the piece
+        // before it (PULSE's TD + TR, tested as t - TD < TR), and a
+        // restart with the old slope failed its first steps' error
+        // test, then went on at first order (difftest seed 11107).
+        consistent_.read_values_and_derivatives_at(right_of_corner(reached, next_stop(next_break_)));
+        restart(reached, original_.values(y_.data()));
+        const double first_step = initial_step(reached);
+        consistent_.read_derivatives_at(std::nullopt);
+        previous_restart_ = reached;
+        record_history(reached, y_.data(), yp_.data());
+        check(IDAReInit(mem, reached, y_.get(), yp_.get()), "IDAReInit");
+        check(IDASetInitStep(mem, first_step), "IDASetInitStep");
+        if (quadratures_ > 0) {
+            double tq = 0.0;
+            check(IDAGetQuad(mem, &tq, q_.get()), "IDAGetQuad");
+            check(IDAQuadReInit(mem, q_.get()), "IDAQuadReInit");
+        }
+        set_stop(reached, next_break_);
+    }
+
+    // With rows where the sources may change, no step may cross the last row asked for.
+    void stop_at_row() {
+        const double row = grid_.back();
+        if (row <= reached_) return;
+        const double corner = next_stop(next_break_);
+        const double target = std::min(row, corner);
+        if (target == stop_time_) return;
+        check(IDASetStopTime(ida_.get(), target), "IDASetStopTime");
+        stop_time_ = target;
+        stop_is_corner_ = target == corner;
+    }
+
     // Each unknown's absolute tolerance is vntol (voltages) or abstol
     // (currents), but never more than peak_tolerance * rtol of the largest
     // magnitude the unknown has had (floored at 10 vntol and 1000 abstol):
@@ -504,6 +561,8 @@ private:
     void set_stop(double t, std::size_t next_break) {
         double stop = next_break < breakpoints_.size() ? breakpoints_[next_break] : tran_.tstop;
         if (stop > t) check(IDASetStopTime(ida_.get(), stop), "IDASetStopTime");
+        stop_time_ = stop > t ? stop : -1.0;
+        stop_is_corner_ = true;
         state_.corner = next_break < breakpoints_.size() ? stop : std::numeric_limits<double>::infinity();
         state_.corner_reach = corner_tolerance(tran_.tstop);
         state_.left_of_corner = left_of_corner(stop, t);
@@ -627,6 +686,16 @@ private:
     std::vector<double> grid_;
     std::vector<double> breakpoints_;
     std::size_t next_row_ = 0;
+    std::size_t next_break_ = 0;
+    long steps_taken_ = 0;
+    double reached_ = 0.0;  // where IDA's last step ended
+    bool last_step_at_corner_ = false;
+    std::unique_ptr<LinearSolverSetup> linear_;
+    bool stop_at_rows_ = false;
+    bool restart_due_ = false;
+    // The stop time IDA has (set_stop's or stop_at_row's), and whether it is a source corner.
+    double stop_time_ = -1.0;
+    bool stop_is_corner_ = true;
     std::vector<double> held_row_;
     double previous_restart_ = 0.0;
     long max_steps_ = 0;
@@ -636,7 +705,32 @@ private:
     TransientStats stats_;
 };
 
+class SteppedIda final : public SteppedTransient {
+public:
+    SteppedIda(const MnaSystem& system, const AnalysisSpec& spec, const TransientStart& start, TransientSink& sink,
+               bool stop_at_rows)
+        : form_(system), run_(system, form_, spec), sink_(sink) {
+        if (form_.stateless())
+            throw SimulationError("co-simulation needs a network with states (capacitors, inductors, masses, springs)");
+        run_.begin_stepped(start, sink, stop_at_rows);
+    }
+    double time() const override { return run_.last_row_time(); }
+    void advance_to(double t) override { run_.advance_to(t, sink_); }
+    void sources_changed() override { run_.restart_on_next_advance(); }
+
+private:
+    TransientForm form_;
+    Run run_;
+    TransientSink& sink_;
+};
+
 }  // namespace
+
+std::unique_ptr<SteppedTransient> start_stepped_ida(const MnaSystem& system, const AnalysisSpec& spec,
+                                                    const TransientStart& start, TransientSink& sink,
+                                                    bool stop_at_rows) {
+    return std::make_unique<SteppedIda>(system, spec, start, sink, stop_at_rows);
+}
 
 TransientStats integrate_with_ida(const MnaSystem& system, const TransientForm& form, const AnalysisSpec& spec,
                                   const TransientStart& start, TransientSink& sink, const StopRequest* stop) {

@@ -6,6 +6,7 @@
 #include "gravelsim/driver/driver.hpp"
 #include "gravelsim/driver/sweep.hpp"
 #include "comfort_command.hpp"
+#include "fmu_command.hpp"
 #include "signal_watcher.hpp"
 
 int main(int argc, char** argv) {
@@ -65,6 +66,8 @@ int main(int argc, char** argv) {
 
     int comfort_exit = exit_success;
     CLI::App* comfort = add_comfort_command(app, comfort_exit);
+    int fmu_exit = exit_success;
+    CLI::App* fmu = add_fmu_command(app, fmu_exit);
 
     try {
         app.parse(argc, argv);
@@ -74,6 +77,7 @@ int main(int argc, char** argv) {
         return code == 0 ? exit_success : exit_bad_input;
     }
     if (comfort->parsed()) return comfort_exit;
+    if (fmu->parsed()) return fmu_exit;
     if (run->parsed()) {
         if (!output.empty()) run_request.output = output;
         if (!run_waveforms.empty()) run_request.waveform_directory = run_waveforms;

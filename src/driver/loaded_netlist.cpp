@@ -13,15 +13,14 @@
 #include "gravelsim/netlist/parser.hpp"
 #include "gravelsim/output/table_writer.hpp"
 #include "analysis_outputs.hpp"
+#include "netlist_state.hpp"
 
 namespace gravelsim::api {
 
-struct LoadedNetlist::State {
-    std::string name;
-    SourceManager sources;  // copied per run: its line cache is not thread-safe
-    netlist::Netlist parsed;
-    std::vector<Override> parameters;  // given at load, under any given at run
-};
+using detail::apply_solver_options;
+using detail::elaborate_with;
+using detail::throw_bad_input;
+using detail::Elaborated;
 
 namespace {
 
@@ -45,9 +44,13 @@ std::vector<Diagnostic> diagnostics_of(const Diagnostics& diags, const SourceMan
     return out;
 }
 
-[[noreturn]] void throw_bad_input(const Diagnostics& diags, const SourceManager& sources) {
+}  // namespace
+
+void detail::throw_bad_input(const Diagnostics& diags, const SourceManager& sources) {
     throw NetlistError(diags.render(sources), diagnostics_of(diags, sources));
 }
+
+namespace {
 
 // Overrides live in a pseudo-file, as the CLI's --param, so their errors point at them.
 std::vector<ParameterOverride> read_overrides(const std::vector<Override>& given, SourceManager& sources) {
@@ -65,13 +68,12 @@ std::vector<ParameterOverride> read_overrides(const std::vector<Override>& given
     return out;
 }
 
-struct Elaborated {
-    SourceManager sources;
-    Diagnostics diags;
-    std::unique_ptr<Circuit> circuit;
-};
+}  // namespace
 
-Elaborated elaborate_with(const LoadedNetlist::State& state, const std::vector<Override>& extra) {
+namespace detail {
+
+Elaborated elaborate_with(const LoadedNetlist::State& state, const std::vector<Override>& extra,
+                          std::vector<ExternalInput> inputs) {
     Elaborated e{state.sources, Diagnostics{}, nullptr};
     std::vector<Override> all = state.parameters;
     for (const auto& o : extra) {
@@ -82,6 +84,7 @@ Elaborated elaborate_with(const LoadedNetlist::State& state, const std::vector<O
     ElaborationOptions options;
     options.overrides = read_overrides(all, e.sources);
     options.sources = &e.sources;
+    options.external_inputs = std::move(inputs);
     e.circuit = elaborate(state.parsed, options, e.diags);
     if (!e.diags.has_errors()) {
         const AnalysisSpec& spec = e.circuit->analysis;
@@ -111,6 +114,10 @@ void apply_solver_options(const std::vector<std::pair<std::string, double>>& giv
     }
     if (o.reltol >= 1) throw std::invalid_argument("reltol must be below 1");
 }
+
+}  // namespace detail
+
+namespace {
 
 Table table_of(MemoryTable& memory) {
     Table t;

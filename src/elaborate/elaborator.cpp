@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "gravelsim/diag/source_manager.hpp"
+#include "gravelsim/expr/number.hpp"
 
 #include "elaborator_impl.hpp"
 #include "gravelsim/util/suggest.hpp"
@@ -60,6 +61,7 @@ std::unique_ptr<Circuit> Elaborator::run(const netlist::Netlist& netlist) {
     if (has_mechanical_ && !o.abstol_given) o.abstol = mechanical_abstol;
     report_unused_parameters();
     report_unrun_measurements();
+    report_unbound_inputs();
     frame_ = nullptr;
     return std::move(circuit_);
 }
@@ -96,7 +98,16 @@ void Elaborator::read_parameters(const netlist::Scope& scope, ParamScope& params
                     }
                 }
             }
-            if (auto v = evaluate_value(*value, params, diags_)) params.set(name, *v, item.name_loc);
+            auto v = evaluate_value(*value, params, diags_);
+            if (!v) continue;
+            params.set(name, *v, item.name_loc);
+            if (top_level) {
+                const bool derived = !expr::parse_spice_number(item.value.text).has_value();
+                auto& all = circuit_->parameters;
+                auto same = std::find_if(all.begin(), all.end(), [&](const auto& p) { return p.name == name; });
+                if (same != all.end()) *same = {name, *v, derived};
+                else all.push_back({name, *v, derived});
+            }
         }
     }
 }
@@ -147,6 +158,34 @@ void Elaborator::read_functions(const netlist::Scope& scope, ParamScope& params)
 
 // Only top-level parameters: a subcircuit's own may be needed by some
 // instances and not by others.
+WaveformPtr Elaborator::external_or(const std::string& qualified_name, WaveformPtr written) {
+    for (const auto& input : options_.external_inputs) {
+        if (input.element != qualified_name) continue;
+        input.signal->bind(written ? written->value(0.0) : 0.0);
+        return make_external_waveform(input.signal);
+    }
+    return written;
+}
+
+void Elaborator::report_unbound_inputs() {
+    std::vector<std::string> sources;
+    for (const auto& e : circuit_->elements())
+        if (e->has_sources()) sources.push_back(e->name());
+    for (const auto& input : options_.external_inputs) {
+        if (input.signal->bound()) continue;
+        std::string hint = did_you_mean(input.element, sources);
+        if (hint.empty() && !sources.empty()) {
+            hint = "; its sources are ";
+            for (std::size_t i = 0; i < std::min<std::size_t>(sources.size(), 10); ++i)
+                hint += (i ? ", " : "") + sources[i];
+            if (sources.size() > 10) hint += ", ...";
+        }
+        diags_.error(SourceLoc{}, fmt::format("input '{}' is no independent source of the netlist (V, I, force, "
+                                              "velocity, displacement or roadforce){}",
+                                              input.element, hint));
+    }
+}
+
 void Elaborator::report_unused_parameters() {
     for (const auto& p : globals_.unused()) {
         const auto& steps = circuit_->analysis.steps;
@@ -375,10 +414,11 @@ std::optional<double> Elaborator::evaluate(const netlist::Value& written, bool s
     return evaluate_value(written, *frame_->params, diags_, spice_suffixes, si_unit);
 }
 
-std::string Elaborator::file_path(const netlist::Value& written) const {
+std::string Elaborator::file_path(const netlist::Value& written) {
     std::filesystem::path path = written.text;
     if (path.is_relative() && options_.sources != nullptr)
         path = std::filesystem::path(options_.sources->path(written.loc.file)).parent_path() / path;
+    circuit_->data_files.push_back(path.string());
     return path.string();
 }
 

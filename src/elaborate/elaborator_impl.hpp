@@ -37,17 +37,20 @@ public:
     DeviceModelPtr model(const netlist::Value& name, std::string_view type, std::string_view element_kind) override;
     [[nodiscard]] bool has_model(std::string_view name) const override;
     [[nodiscard]] std::string qualified(std::string_view local_name) const override;
-    [[nodiscard]] std::string file_path(const netlist::Value& written) const override;
+    std::string file_path(const netlist::Value& written) override;
     Circuit& circuit() override { return *circuit_; }
     Diagnostics& diags() override { return diags_; }
     [[nodiscard]] const TranTiming& timing() const override { return timing_; }
     [[nodiscard]] std::uint64_t noise_seed() const override { return noise_seed_; }
+    WaveformPtr external_or(const std::string& qualified_name, WaveformPtr written) override;
 
 private:
     void read_parameters(const netlist::Scope& scope, ParamScope& params, bool top_level);
     // .func name(a, b) {body} (or name(a, b)={body}), into the scope's functions.
     void read_functions(const netlist::Scope& scope, ParamScope& params);
     void report_unused_parameters();
+    // An FMU input naming no independent source would be silently unconnected.
+    void report_unbound_inputs();
     // A .meas of an analysis the netlist does not run would be dropped without a word.
     void report_unrun_measurements();
     void expand(const netlist::Scope& scope);

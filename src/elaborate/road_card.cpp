@@ -128,10 +128,7 @@ void Elaborator::read_road(const netlist::DotCard& card) {
             profile = make_iso8608_road(spec);
         } else {
             const netlist::Value& file = given["file"]->value;
-            std::filesystem::path path = file.text;
-            if (path.is_relative() && options_.sources != nullptr)
-                path = std::filesystem::path(options_.sources->path(card.loc.file)).parent_path() / path;
-            profile = make_csv_road(path);
+            profile = make_csv_road(file_path(file));
         }
         roads_[name] = std::move(profile);
     } catch (const std::exception& e) {

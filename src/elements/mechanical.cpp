@@ -205,14 +205,20 @@ std::unique_ptr<Element> build_displacement(CardReader& reader) {
     // transmissibility reads directly off xm(node) in .ac.
     bool clean = reader.finish({"road", "speed", "offset"});
     if (!nodes || !clean) return nullptr;
-    WaveformPtr height = road.given ? road.waveform : (spec ? spec->transient : nullptr);
+    // Without a road the spec's function is already the input, if it is one.
+    WaveformPtr height = road.given ? reader.context().external_or(reader.context().qualified(reader.name()), road.waveform)
+                                    : (spec ? spec->transient : nullptr);
     if (!height) return nullptr;
     // A sharp jump in height needs an infinite velocity: refuse it rather
     // than lose it (a roadforce, which pushes k*y, can follow it).
     const TranTiming& timing = reader.context().timing();
     for (double t : height->breakpoints(0.0, timing.tstop > 0 ? timing.tstop : 0.0)) {
+        // A kink moves the height by its slopes over the probe's width; a
+        // jump by far more (a ramp starting from zero is no jump).
         const double h = 1e-9 * std::max(1.0, std::abs(t));
-        if (std::abs(height->value(t + h) - height->value(t - h)) > 1e-6 * std::max(1e-9, std::abs(height->value(t + h)))) {
+        const double moved = std::abs(height->value(t + h) - height->value(t - h));
+        const double by_slopes = 2.0 * h * (std::abs(height->derivative(t - h)) + std::abs(height->derivative(t + h)));
+        if (moved > by_slopes + 1e-6 * std::max(1e-9, std::abs(height->value(t + h)))) {
             reader.error(reader.loc(), fmt::format("{}: the displacement jumps at t = {} s, which would need an "
                                                    "infinite velocity; give the step a ramp (.road ... ramp=m), or "
                                                    "use a roadforce",
@@ -246,7 +252,9 @@ std::unique_ptr<Element> build_road_force(CardReader& reader) {
     if (!nodes || !k || !clean || !road.waveform) return nullptr;
     if (!positive(reader, *k, "stiffness k")) return nullptr;
     SourceSpec spec;
-    spec.transient = make_scaled_waveform(road.waveform, *k);
+    // An input replaces the road height under this wheel; the force stays k y.
+    spec.transient = make_scaled_waveform(
+        reader.context().external_or(reader.context().qualified(reader.name()), road.waveform), *k);
     spec.dc = spec.transient->value(0.0);
     return make_current_source(reader.context().qualified(reader.name()), reader.loc(), nodes->second, nodes->first,
                                std::move(spec), "road force");

@@ -183,6 +183,7 @@ std::optional<SourceSpec> read_source_spec(CardReader& reader, bool spice_suffix
     }
     if (!ok) return std::nullopt;
     if (!spec.transient) spec.transient = make_dc(spec.dc);
+    spec.transient = reader.context().external_or(reader.context().qualified(reader.name()), spec.transient);
     return spec;
 }
 

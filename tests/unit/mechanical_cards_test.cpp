@@ -116,6 +116,24 @@ TEST(MechanicalCardErrors, ZeroDampingAndZeroDelay_AreAllowed) {
     EXPECT_EQ(errors(*e), 0u) << e->messages();
 }
 
+TEST(MechanicalCardErrors, DisplacementThatJumps_IsRefusedButOneThatBendsIsNot) {
+    auto e = elaborate_text(
+        "t\n"
+        "mass m1 n m=1\n"
+        "spring s1 n r k=1\n"
+        "displacement y1 r 0 PWL(0 0 0.1 0 0.1 0.02 1 0.02)\n"
+        ".tran 1m 1\n");
+    EXPECT_TRUE(error_at(*e, "y1: the displacement jumps at t = 0.1 s", 4, 1, Match::prefix));
+    // A ramp that starts from zero height bends there: no jump (it was taken for one).
+    auto bend = elaborate_text(
+        "t\n"
+        "mass m1 n m=1\n"
+        "spring s1 n r k=1\n"
+        "displacement y1 r 0 PWL(0 0 0.1 0 0.12 0.02 1 0.02)\n"
+        ".tran 1m 1\n");
+    EXPECT_EQ(errors(*bend), 0u) << bend->messages();
+}
+
 // ---------------------------------------------------------------- the SPICE suffix trap
 
 TEST(MechanicalCardErrors, SpiceScaleLetters_AreRefusedAtTheValue) {

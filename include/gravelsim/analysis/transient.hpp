@@ -1,4 +1,5 @@
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,31 @@ struct TransientStats {
 // current step by throwing Interrupted; the rows handed over stay valid.
 TransientStats run_transient(const MnaSystem& system, const AnalysisSpec& spec, TransientSink& sink,
                              const StopRequest* stop = nullptr);
+
+// A transient advanced by its caller, an FMU's co-simulation master, one
+// communication step at a time, with the same integrator and tolerances as
+// run_transient.
+class SteppedTransient {
+public:
+    virtual ~SteppedTransient() = default;
+    // The time of the last row handed over.
+    [[nodiscard]] virtual double time() const = 0;
+    // Integrates to t > time() (at most the .tran stop time) and hands the
+    // sink the row at t. Throws SimulationError as run_transient does.
+    virtual void advance_to(double t) = 0;
+    // The sources changed at time() (the importer set new inputs): the next
+    // advance restarts the integration there, from the state reached.
+    virtual void sources_changed() = 0;
+};
+
+// Starts at t = 0 from the operating point (or UIC) and hands `sink` the row
+// at 0; spec.tran->tstop bounds every advance. With `stop_at_rows` (the
+// sources may change at every row) no step crosses the last row asked for;
+// without it rows are interpolated, exactly as run_transient's.
+// Networks with nonlinear elements or without states are refused
+// (SimulationError), for now.
+std::unique_ptr<SteppedTransient> start_stepped_transient(const MnaSystem& system, const AnalysisSpec& spec,
+                                                          TransientSink& sink, bool stop_at_rows);
 
 // The output grid of a .tran card.
 std::vector<double> output_grid(const TranSpec& tran);

@@ -38,6 +38,17 @@ public:
     [[nodiscard]] std::vector<std::string> element_names() const;
 
     AnalysisSpec analysis;
+    // The top-level .param values as elaborated (overrides applied), in
+    // order; `derived` where the netlist's value is an expression rather
+    // than a number (an FMU declares those as calculated parameters).
+    struct ParameterValue {
+        std::string name;
+        double value;
+        bool derived;
+    };
+    std::vector<ParameterValue> parameters;
+    // Files the cards read (curve tables, CSV roads), as opened.
+    std::vector<std::string> data_files;
     std::vector<OutputColumn> outputs;  // .print tran columns, in order
     // Appends every node voltage, then every branch current, as columns:
     // the table without any .print tran, and `.print tran all`'s.

@@ -98,6 +98,7 @@ public:
     struct State;
 
 private:
+    friend class CoSimulation;
     explicit LoadedNetlist(std::shared_ptr<const State> state) : state_(std::move(state)) {}
     static LoadedNetlist checked(std::string name, const std::vector<Override>& parameters,
                                  const std::function<netlist::Netlist(SourceManager&, Diagnostics&)>& parse);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "gravelsim/circuit/circuit.hpp"
+#include "gravelsim/circuit/external_signal.hpp"
 #include "gravelsim/diag/diagnostics.hpp"
 #include "gravelsim/netlist/ast.hpp"
 
@@ -31,6 +32,10 @@ struct ElaborationOptions {
     std::size_t max_instance_depth = 256;
     // To resolve file names on cards (.road ... csv file=) relative to the netlist.
     const SourceManager* sources = nullptr;
+    // Independent sources whose value an FMU's importer sets: each named
+    // source takes its signal instead of its written time function, and a
+    // name that is no such source is an error.
+    std::vector<ExternalInput> external_inputs;
 };
 
 // AST -> flat Circuit: parameters resolved, subcircuits flattened to

@@ -36,13 +36,18 @@ public:
     [[nodiscard]] virtual bool has_model(std::string_view name) const = 0;
     // The flattened, lower-case name of a name written on the card ("x1.r1").
     [[nodiscard]] virtual std::string qualified(std::string_view local_name) const = 0;
-    // A file named on the card, relative to the netlist that names it.
-    [[nodiscard]] virtual std::string file_path(const netlist::Value& written) const = 0;
+    // A file named on the card, relative to the netlist that names it; the
+    // circuit lists it among its data files (an FMU carries them along).
+    virtual std::string file_path(const netlist::Value& written) = 0;
     virtual Circuit& circuit() = 0;
     virtual Diagnostics& diags() = 0;
     [[nodiscard]] virtual const TranTiming& timing() const = 0;
     // `.options seed=`, read before the elements (1 if not given).
     [[nodiscard]] virtual std::uint64_t noise_seed() const = 0;
+    // The time function of independent source `qualified_name`: `written`,
+    // or the external signal bound to that name (an FMU input), which then
+    // takes written's value at t = 0 as its start value.
+    virtual WaveformPtr external_or(const std::string& qualified_name, WaveformPtr written) = 0;
 };
 
 // Walks the items of one element card: positional values in order, then

@@ -1,0 +1,84 @@
+#include "model_description.hpp"
+
+#include <fmt/format.h>
+
+namespace gravelsim::fmi {
+namespace {
+
+std::string escaped(const std::string& text) {
+    std::string out;
+    for (char c : text) {
+        switch (c) {
+        case '&': out += "&amp;"; break;
+        case '<': out += "&lt;"; break;
+        case '>': out += "&gt;"; break;
+        case '"': out += "&quot;"; break;
+        case '\'': out += "&apos;"; break;
+        default: out += c;
+        }
+    }
+    return out;
+}
+
+std::string number(double v) { return fmt::format("{:.17g}", v); }
+
+std::string variable_xml(const api::FmuVariable& v, const api::CoSimulationInterface& interface) {
+    const std::string head = fmt::format("    <ScalarVariable name=\"{}\" valueReference=\"{}\"", escaped(v.name),
+                                         v.value_reference);
+    switch (v.kind) {
+    case api::FmuVariableKind::parameter:
+        // Fixed: a changed stiffness is a new elaboration, which only the start allows.
+        return head + fmt::format(" causality=\"parameter\" variability=\"fixed\" initial=\"exact\" "
+                                  "description=\"top-level .param\">\n      <Real start=\"{}\"/>\n    </ScalarVariable>\n",
+                                  number(interface.parameters[v.index].value));
+    case api::FmuVariableKind::calculated_parameter:
+        return head + " causality=\"calculatedParameter\" variability=\"fixed\" initial=\"calculated\" "
+                      "description=\"top-level .param defined by an expression\">\n      <Real/>\n    </ScalarVariable>\n";
+    case api::FmuVariableKind::input:
+        return head + fmt::format(" causality=\"input\" variability=\"continuous\" description=\"the value of "
+                                  "independent source {}\">\n      <Real start=\"{}\"/>\n    </ScalarVariable>\n",
+                                  escaped(v.name), number(interface.inputs[v.index].start));
+    case api::FmuVariableKind::output:
+        return head + " causality=\"output\" variability=\"continuous\" initial=\"calculated\" "
+                      "description=\".print tran column\">\n      <Real/>\n    </ScalarVariable>\n";
+    }
+    return {};
+}
+
+}  // namespace
+
+std::string model_description_xml(const ModelDescriptionInput& model, const api::CoSimulationInterface& interface,
+                                  const std::vector<api::FmuVariable>& variables) {
+    std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+    xml += fmt::format("<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{}\" guid=\"{}\" description=\"{}\" "
+                       "generationTool=\"gravelsim {}\" variableNamingConvention=\"flat\" "
+                       "numberOfEventIndicators=\"0\">\n",
+                       escaped(model.model_name), model.guid, escaped(model.description), GRAVELSIM_VERSION);
+    xml += fmt::format("  <CoSimulation modelIdentifier=\"{}\" canHandleVariableCommunicationStepSize=\"true\" "
+                       "canInterpolateInputs=\"true\" maxOutputDerivativeOrder=\"0\" "
+                       "canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"false\" "
+                       "canSerializeFMUstate=\"false\" providesDirectionalDerivative=\"false\"/>\n",
+                       model.model_identifier);
+    xml += "  <LogCategories>\n    <Category name=\"logStatusWarning\"/>\n    <Category name=\"logStatusError\"/>\n"
+           "  </LogCategories>\n";
+    xml += fmt::format("  <DefaultExperiment startTime=\"0\" stopTime=\"{}\" tolerance=\"{}\" stepSize=\"{}\"/>\n",
+                       number(interface.tstop), number(interface.reltol), number(interface.tstep));
+    xml += "  <ModelVariables>\n";
+    for (const auto& v : variables) xml += variable_xml(v, interface);
+    xml += "  </ModelVariables>\n  <ModelStructure>\n";
+    // Unknown@index is the 1-based position in ModelVariables; without a
+    // dependencies attribute an unknown depends on every known.
+    std::string outputs, initial;
+    for (const auto& v : variables) {
+        if (v.kind == api::FmuVariableKind::output)
+            outputs += fmt::format("      <Unknown index=\"{}\"/>\n", v.value_reference + 1);
+        if (v.kind == api::FmuVariableKind::output || v.kind == api::FmuVariableKind::calculated_parameter)
+            initial += fmt::format("      <Unknown index=\"{}\"/>\n", v.value_reference + 1);
+    }
+    if (!outputs.empty()) xml += "    <Outputs>\n" + outputs + "    </Outputs>\n";
+    if (!initial.empty()) xml += "    <InitialUnknowns>\n" + initial + "    </InitialUnknowns>\n";
+    xml += "  </ModelStructure>\n</fmiModelDescription>\n";
+    return xml;
+}
+
+}  // namespace gravelsim::fmi
