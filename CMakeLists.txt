@@ -54,7 +54,10 @@ set_target_properties(gravelsim_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(gravelsim_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   $<TARGET_PROPERTY:SUNDIALS::idas_shared,INTERFACE_INCLUDE_DIRECTORIES>
   $<TARGET_PROPERTY:SUNDIALS::KLU,INTERFACE_INCLUDE_DIRECTORIES>)
-target_compile_options(gravelsim_objects PRIVATE -Wall -Wextra -Wpedantic)
+# -fPIC alone would let GCC assume every global function may be interposed
+# at load time, and so not inline them: the executable's speed is kept.
+target_compile_options(gravelsim_objects PRIVATE -Wall -Wextra -Wpedantic
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
 target_compile_definitions(gravelsim_objects PUBLIC GRAVELSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gravelsim_objects PUBLIC Eigen3::Eigen fmt::fmt-header-only)
 # Linking the object library puts its objects into this archive (CMake links
@@ -90,8 +93,8 @@ option(GRAVELSIM_FMU "Build the FMU runtime and gravelsim fmu (needs FMPy's FMI 
 set(GRAVELSIM_FMU_BUILT OFF)
 if(GRAVELSIM_FMU AND NOT GRAVELSIM_PYTHON AND NOT GRAVELSIM_SANITIZE AND NOT GRAVELSIM_FUZZ)
   file(GLOB GRAVELSIM_FMPY_CODE "${CMAKE_CURRENT_SOURCE_DIR}/.venv/lib/python3*/site-packages/fmpy/c-code")
-  find_path(GRAVELSIM_FMI_INCLUDE fmi2Functions.h HINTS ${GRAVELSIM_FMPY_CODE}
-            DOC "Directory with the FMI 2.0 headers (FMPy's fmpy/c-code)")
+  find_path(GRAVELSIM_FMI_INCLUDE NAMES fmi2Functions.h fmi3Functions.h HINTS ${GRAVELSIM_FMPY_CODE}
+            DOC "Directory with the FMI 2.0 and 3.0 headers (FMPy's fmpy/c-code)")
   # Debian's libzip CMake package names tools that libzip-dev does not install: find the library itself.
   find_library(GRAVELSIM_LIBZIP NAMES zip)
   find_path(GRAVELSIM_LIBZIP_INCLUDE zip.h)
@@ -115,14 +118,19 @@ if(GRAVELSIM_FMU AND NOT GRAVELSIM_PYTHON AND NOT GRAVELSIM_SANITIZE AND NOT GRA
     message(STATUS "static ${GRAVELSIM_FMU_MISSING} not found: gravelsim fmu is not built")
   else()
     set(GRAVELSIM_FMU_BUILT ON)
-    file(GLOB GRAVELSIM_FMU_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/runtime/*.cpp)
-    add_library(gravelsim_fmi2 MODULE ${GRAVELSIM_FMU_RUNTIME_SOURCES})
-    target_include_directories(gravelsim_fmi2 PRIVATE ${GRAVELSIM_FMI_INCLUDE})
-    target_compile_options(gravelsim_fmi2 PRIVATE -Wall -Wextra -Wpedantic)
-    set_target_properties(gravelsim_fmi2 PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
-    target_link_libraries(gravelsim_fmi2 PRIVATE gravelsim_objects
-      -Wl,--start-group ${GRAVELSIM_FMU_ARCHIVES} -Wl,--end-group
-      -Wl,--no-undefined -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/runtime/exports.map -lm)
+    # One runtime per FMI version, the instance logic shared.
+    file(GLOB GRAVELSIM_FMU_RUNTIME_COMMON CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/runtime/*.cpp)
+    list(FILTER GRAVELSIM_FMU_RUNTIME_COMMON EXCLUDE REGEX "/fmi[23]_functions\\.cpp$")
+    foreach(version 2 3)
+      add_library(gravelsim_fmi${version} MODULE ${GRAVELSIM_FMU_RUNTIME_COMMON}
+                  ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/runtime/fmi${version}_functions.cpp)
+      target_include_directories(gravelsim_fmi${version} PRIVATE ${GRAVELSIM_FMI_INCLUDE})
+      target_compile_options(gravelsim_fmi${version} PRIVATE -Wall -Wextra -Wpedantic)
+      set_target_properties(gravelsim_fmi${version} PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
+      target_link_libraries(gravelsim_fmi${version} PRIVATE gravelsim_objects
+        -Wl,--start-group ${GRAVELSIM_FMU_ARCHIVES} -Wl,--end-group -Wl,--no-undefined
+        -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/runtime/exports_fmi${version}.map -lm)
+    endforeach()
     # Writing an FMU (modelDescription.xml, the zip) is the command line's, not the runtime's.
     file(GLOB GRAVELSIM_FMU_EXPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/export/*.cpp)
     add_library(gravelsim_fmu_export STATIC ${GRAVELSIM_FMU_EXPORT_SOURCES})
@@ -139,7 +147,7 @@ target_compile_options(gravelsim PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(gravelsim PRIVATE gravelsim_core CLI11::CLI11)
 if(GRAVELSIM_FMU_BUILT)
   target_link_libraries(gravelsim PRIVATE gravelsim_fmu_export)
-  add_dependencies(gravelsim gravelsim_fmi2)
+  add_dependencies(gravelsim gravelsim_fmi2 gravelsim_fmi3)
 endif()
 
 if(GRAVELSIM_FUZZ)

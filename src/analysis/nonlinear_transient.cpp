@@ -319,7 +319,27 @@ public:
     }
 
     TransientStats execute(const TransientStart& start, TransientSink& sink, const StopRequest* stop) {
-        grid_ = output_grid(tran_);
+        begin(start, output_grid(tran_), sink, stop);
+        advance(sink, stop);
+        return finish();
+    }
+
+    // Co-simulation, as the linear path's (ida_transient.cpp): rows where the
+    // caller asks, and with `stop_at_rows` no step past the last one asked.
+    void begin_stepped(const TransientStart& start, TransientSink& sink, bool stop_at_rows) {
+        stop_at_rows_ = stop_at_rows;
+        begin(start, {0.0}, sink, nullptr);
+    }
+    void advance_to(double t, TransientSink& sink) {
+        grid_.push_back(t);
+        advance(sink, nullptr);
+    }
+    void restart_on_next_advance() { restart_due_ = true; }
+    [[nodiscard]] double last_row_time() const { return grid_.empty() ? 0.0 : grid_.back(); }
+
+private:
+    void begin(const TransientStart& start, std::vector<double> grid, TransientSink& sink, const StopRequest* stop) {
+        grid_ = std::move(grid);
         breakpoints_ = sys_.breakpoints(0.0, tran_.tstop);
         std::copy(start.x.begin(), start.x.end(), y_.data().begin());
         if (tran_.uic) states_from_charges(start);
@@ -359,7 +379,7 @@ public:
         check(IDASetLinearSolver(mem, solver_->get(), matrix_->get()), "IDASetLinearSolver");
         check(IDASetJacFn(mem, dense_ ? dense_jacobian_callback : sparse_jacobian_callback), "IDASetJacFn");
         check(IDASetDeltaCjLSetup(mem, jacobian_cj_window), "IDASetDeltaCjLSetup");
-        max_steps_ = step_budget(sys_, spec_, grid_.size(), breakpoints_.size());
+        max_steps_ = step_budget(sys_, spec_, output_grid(tran_).size(), breakpoints_.size());
         check(IDASetMaxNumSteps(mem, max_steps_), "IDASetMaxNumSteps");
         // A step longer than the shortest delay would need delayed values
         // from inside the step itself, which the history does not have yet.
@@ -380,7 +400,7 @@ public:
             check(IDAQuadSStolerances(mem, rtol, 1e-3 * spec_.options.vntol), "IDAQuadSStolerances");
             check(IDASetQuadErrCon(mem, SUNTRUE), "IDASetQuadErrCon");
         }
-        std::size_t next_break = 0;
+        std::size_t& next_break = next_break_;
         set_stop(0.0, next_break);
         // The row at t = 0 is the operating point, holds and all (as ngspice
         // prints it); the integration starts from the released state.
@@ -407,17 +427,31 @@ public:
             }
         }
 
-        long steps_taken = 0;
+    }
+
+    void advance(TransientSink& sink, const StopRequest* stop) {
+        void* mem = ida_.get();
+        // Rows asked for after the step that covers them (co-simulation).
+        emit_covered(sink);
         while (next_row_ < grid_.size()) {
+            if (event_due_) {
+                event_due_ = false;
+                check(IDAGetRootInfo(mem, roots_found_.data()), "IDAGetRootInfo");
+                remember_event(reached_);
+                if (dae_.cross_roots(roots_found_)) restart_after_event(reached_, next_break_);
+            } else if (restart_due_) {
+                restart_due_ = false;
+                restart_here();
+            }
+            if (stop_at_rows_) stop_at_row();
             double reached = 0.0;
             const int flag = IDASolve(mem, tran_.tstop, &reached, y_.get(), yp_.get(), IDA_ONE_STEP);
             if (flag < 0) fail(flag, "IDASolve");
-            const bool corner = flag == IDA_TSTOP_RETURN;
-            const bool event = flag == IDA_ROOT_RETURN;
+            reached_ = reached;
+            last_step_at_corner_ = flag == IDA_TSTOP_RETURN && stop_is_corner_;
             record_history(reached);
-            const double last_row = corner ? reached + corner_tolerance(tran_.tstop) : reached;
-            while (next_row_ < grid_.size() && grid_[next_row_] <= last_row) emit_interpolated(sink, grid_[next_row_], reached);
-            if (++steps_taken > max_steps_) {
+            emit_covered(sink);
+            if (++steps_taken_ > max_steps_) {
                 std::string reason = fmt::format("it needs more than {} steps ({})", max_steps_,
                                                  spec_.options.max_steps_given ? ".options maxsteps"
                                                                                : "the run's step budget; .options maxsteps raises it");
@@ -427,36 +461,57 @@ public:
                                       reached, reason);
             }
             step_done(stop, reached);
-            if (event && next_row_ < grid_.size()) {
-                check(IDAGetRootInfo(mem, roots_found_.data()), "IDAGetRootInfo");
-                remember_event(reached);
-                if (dae_.cross_roots(roots_found_)) restart_after_event(reached, next_break);
-                continue;
-            }
-            if (corner && next_row_ < grid_.size()) {
-                // A source corner: restart at low order from a consistent state, the kink not smeared.
-                accumulate_stats();
-                next_break = next_corner_after(breakpoints_, next_break, reached, tran_.tstop);
-                check(IDAReInit(mem, reached, y_.get(), yp_.get()), "IDAReInit");
-                if (quadratures_ > 0) {
-                    double tq = 0.0;
-                    check(IDAGetQuad(mem, &tq, q_.get()), "IDAGetQuad");
-                    check(IDAQuadReInit(mem, q_.get()), "IDAQuadReInit");
-                }
-                // Fresh pivots after the restart: KLU's refactor reuses old ones.
-                if (!dense_) sundials::klu_repivot_next(solver_->get(), matrix_->get());
-                // The sources' slopes from after the corner (ida_transient.cpp: rounding
-                // can put the corner itself inside the piece before it).
-                make_consistent(reached, right_of_corner(reached, next_stop(next_break)));
-                set_stop(reached, next_break);
-            }
+            // The event's or the corner's restart, once more rows are asked for.
+            if (flag == IDA_ROOT_RETURN) event_due_ = true;
+            else if (last_step_at_corner_) restart_due_ = true;
         }
+    }
+
+    TransientStats finish() {
         accumulate_stats();
         if (!dense_) note_repivots(sundials::klu_guard_stats(solver_->get()), stats_);
         if (stats_events_ > 0)
             stats_.notes.push_back(fmt::format("{} switching event{} located, the integrator restarted at each", stats_events_,
                                                stats_events_ == 1 ? "" : "s"));
         return stats_;
+    }
+
+    void emit_covered(TransientSink& sink) {
+        const double last_row = last_step_at_corner_ ? reached_ + corner_tolerance(tran_.tstop) : reached_;
+        while (next_row_ < grid_.size() && grid_[next_row_] <= last_row) emit_interpolated(sink, grid_[next_row_], reached_);
+    }
+
+    // A source corner (or the inputs' change) at the time reached: restart at
+    // low order from a consistent state, the kink not smeared.
+    void restart_here() {
+        void* mem = ida_.get();
+        const double reached = reached_;
+        accumulate_stats();
+        next_break_ = next_corner_after(breakpoints_, next_break_, reached, tran_.tstop);
+        check(IDAReInit(mem, reached, y_.get(), yp_.get()), "IDAReInit");
+        if (quadratures_ > 0) {
+            double tq = 0.0;
+            check(IDAGetQuad(mem, &tq, q_.get()), "IDAGetQuad");
+            check(IDAQuadReInit(mem, q_.get()), "IDAQuadReInit");
+        }
+        // Fresh pivots after the restart: KLU's refactor reuses old ones.
+        if (!dense_) sundials::klu_repivot_next(solver_->get(), matrix_->get());
+        // The sources' slopes from after the corner (ida_transient.cpp: rounding
+        // can put the corner itself inside the piece before it).
+        make_consistent(reached, right_of_corner(reached, next_stop(next_break_)));
+        set_stop(reached, next_break_);
+    }
+
+    // With rows where the sources may change, no step may cross the last row asked for.
+    void stop_at_row() {
+        const double row = grid_.back();
+        if (row <= reached_) return;
+        const double corner = next_stop(next_break_);
+        const double target = std::min(row, corner);
+        if (target == stop_time_) return;
+        check(IDASetStopTime(ida_.get(), target), "IDASetStopTime");
+        stop_time_ = target;
+        stop_is_corner_ = target == corner;
     }
 
 private:
@@ -618,6 +673,8 @@ private:
     void set_stop(double t, std::size_t next_break) {
         const double stop = next_break < breakpoints_.size() ? breakpoints_[next_break] : tran_.tstop;
         if (stop > t) check(IDASetStopTime(ida_.get(), stop), "IDASetStopTime");
+        stop_time_ = stop > t ? stop : -1.0;
+        stop_is_corner_ = true;
     }
 
     void emit(TransientSink& sink, double t, std::span<const double> x, std::span<const double> xdot,
@@ -714,6 +771,16 @@ private:
     std::vector<double> grid_;
     std::vector<double> breakpoints_;
     std::size_t next_row_ = 0;
+    std::size_t next_break_ = 0;
+    long steps_taken_ = 0;
+    double reached_ = 0.0;  // where IDA's last step ended
+    bool last_step_at_corner_ = false;
+    bool stop_at_rows_ = false;
+    bool restart_due_ = false;
+    bool event_due_ = false;
+    // The stop time IDA has (set_stop's or stop_at_row's), and whether it is a source corner.
+    double stop_time_ = -1.0;
+    bool stop_is_corner_ = true;
     long max_steps_ = 0;
     std::string structure_hint_;  // why a start could not be made fully consistent
     AlgebraicBlock algebraic_{dae_};
@@ -726,7 +793,33 @@ private:
     TransientStats stats_;
 };
 
+class SteppedNonlinear final : public SteppedTransient {
+public:
+    SteppedNonlinear(const MnaSystem& system, const AnalysisSpec& spec, const TransientStart& start,
+                     TransientSink& sink, bool stop_at_rows)
+        : run_(system, spec), sink_(sink) {
+        run_.begin_stepped(start, sink, stop_at_rows);
+    }
+    double time() const override { return run_.last_row_time(); }
+    void advance_to(double t) override { run_.advance_to(t, sink_); }
+    void sources_changed() override { run_.restart_on_next_advance(); }
+
+private:
+    NonlinearRun run_;
+    TransientSink& sink_;
+};
+
 }  // namespace
+
+std::unique_ptr<SteppedTransient> start_stepped_nonlinear(const MnaSystem& system, const AnalysisSpec& spec,
+                                                          const TransientStart& start, TransientSink& sink,
+                                                          bool stop_at_rows) {
+    try {
+        return std::make_unique<SteppedNonlinear>(system, spec, start, sink, stop_at_rows);
+    } catch (const NonlinearNetworkError& e) {
+        throw SimulationError(std::string("transient analysis: ") + e.what());
+    }
+}
 
 TransientStats integrate_nonlinear(const MnaSystem& system, const AnalysisSpec& spec, const TransientStart& start,
                                    TransientSink& sink, const StopRequest* stop) {

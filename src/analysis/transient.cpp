@@ -35,11 +35,9 @@ std::unique_ptr<SteppedTransient> start_stepped_transient(const MnaSystem& syste
                                                           TransientSink& sink, bool stop_at_rows) {
     if (!spec.tran) throw SimulationError("no .tran analysis given");
     if (system.size() == 0) throw SimulationError("the circuit has no unknowns to integrate");
-    if (system.is_nonlinear())
-        throw SimulationError("co-simulation of networks with nonlinear elements (diodes, switches, contacts, "
-                              "behavioural sources) is not supported yet");
     try {
         TransientStart start = initial_state(system, spec);
+        if (system.is_nonlinear()) return start_stepped_nonlinear(system, spec, start, sink, stop_at_rows);
         return start_stepped_ida(system, spec, start, sink, stop_at_rows);
     } catch (const sundials::SundialsError& e) {
         throw SimulationError(std::string("transient analysis: ") + e.what());

@@ -21,7 +21,7 @@ struct FmuOptions {
 
 CLI::App* add_fmu_command(CLI::App& app, int& exit_code) {
     auto options = std::make_shared<FmuOptions>();
-    auto* command = app.add_subcommand("fmu", "Export the netlist as an FMI 2.0 Co-Simulation FMU (docs/fmi.md)");
+    auto* command = app.add_subcommand("fmu", "Export the netlist as an FMI 2.0 or 3.0 Co-Simulation FMU (docs/fmi.md)");
     command->add_option("netlist", options->netlist, "Netlist file with a .tran card")->required()->check(CLI::ExistingFile);
     command->add_option("-o,--output", options->output, "The .fmu file to write")->required();
     command->add_option("--input", options->inputs,
@@ -29,7 +29,7 @@ CLI::App* add_fmu_command(CLI::App& app, int& exit_code) {
                         "importer sets: a real input of the FMU (repeatable)");
     command->add_option("--param", options->parameters,
                         "NAME=VALUE: a top-level .param's start value in the FMU (repeatable)");
-    command->add_option("--fmi", options->fmi_version, "FMI version (2)")->capture_default_str();
+    command->add_option("--fmi", options->fmi_version, "FMI version: 2 (2.0) or 3 (3.0)")->capture_default_str();
     command->add_option("--runtime", options->runtime, "The FMU runtime library (default: beside gravelsim)");
     command->callback([options, &exit_code] {
 #ifdef GRAVELSIM_WITH_FMU

@@ -22,8 +22,8 @@ FMU_NETLISTS = ROOT / "tests" / "netlists" / "fmu"
 @pytest.fixture(scope="module")
 def runtime(cli):
     path = cli.parent / "libgravelsim_fmi2.so"
-    if not path.exists():
-        pytest.skip(f"the FMU runtime {path} is not built (its configuration found no FMI headers)")
+    if not path.exists() or not (cli.parent / "libgravelsim_fmi3.so").exists():
+        pytest.skip(f"the FMU runtimes beside {cli} are not built (its configuration found no FMI headers)")
     return path
 
 
@@ -96,6 +96,8 @@ def test_runtime_needs_only_the_c_and_cpp_runtime(runtime):
 @pytest.mark.parametrize("netlist,columns", [
     (ROOT / "netlists" / "halfcar_active.net", ["zc", "theta", "azc", "i(af)"]),
     (ROOT / "netlists" / "quarter_car.net", ["zs", "zu", "azs", "defl", "f_tyre", "e(bs)"]),
+    # Nonlinear: the tyre leaves the road (a contact, its events located).
+    (ROOT / "netlists" / "quarter_car_liftoff.net", ["zs", "zu", "f_tyre", "contact", "airtime"]),
 ])
 def test_equals_gravelsim_run(cli, runtime, tmp_path, netlist, columns):
     fmu = export(cli, netlist, tmp_path / "model.fmu")
@@ -267,7 +269,7 @@ def test_errors_are_fmi2error_with_a_message(cli, runtime, tmp_path, capsys):
     slave.fmu.instantiate()
     with pytest.raises(Exception):  # out of order: no step before initialisation
         slave.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
-    assert "may not be called after fmi2Instantiate" in capsys.readouterr().out
+    assert "not allowed after instantiation" in capsys.readouterr().out
     slave.fmu.setupExperiment(startTime=0.0, stopTime=1.0)
     slave.fmu.enterInitializationMode()
     slave.fmu.exitInitializationMode()
@@ -295,6 +297,59 @@ def test_bad_exports_exit_2_and_leave_nothing(cli, runtime, tmp_path):
     assert done.returncode == 2
     assert "input 'fni' is no independent source" in done.stderr and "fin" in done.stderr
     assert not target.exists() and not (tmp_path / "none.fmu.partial").exists()
-    done = subprocess.run([str(cli), "fmu", str(FMU_NETLISTS / "mass_damper.net"), "-o", str(target), "--fmi", "3"],
+    done = subprocess.run([str(cli), "fmu", str(FMU_NETLISTS / "mass_damper.net"), "-o", str(target), "--fmi", "4"],
                           capture_output=True, text=True)
-    assert done.returncode == 2 and "FMI 3 is not supported yet" in done.stderr
+    assert done.returncode == 2 and "FMI 4 does not exist" in done.stderr
+
+
+# ---------------------------------------------------------------- FMI 3.0
+
+def test_fmi3_validates_and_equals_gravelsim_run(cli, runtime, tmp_path):
+    netlist = ROOT / "netlists" / "halfcar_active.net"
+    fmu = export(cli, netlist, tmp_path / "car3.fmu", "--fmi", "3")
+    assert validate_fmu(str(fmu)) == []
+    md = read_model_description(str(fmu))
+    assert md.fmiVersion == "3.0"
+    variables = {v.name: v for v in md.modelVariables}
+    assert variables["time"].causality == "independent"
+    assert variables["speed"].causality == "parameter" and variables["l"].causality == "calculatedParameter"
+    with zipfile.ZipFile(fmu) as z:
+        assert "binaries/x86_64-linux/halfcar_active.so" in z.namelist()
+    header, data = run_table(cli, netlist, tmp_path, "--param", "speed=10")
+    result = simulate_fmu(str(fmu), output_interval=0.5e-3, start_values={"speed": 10}, output=["zc", "azc", "i(af)"])
+    assert_close_to_cli(result, header, data, ["zc", "azc", "i(af)"], within=1e-6)
+
+
+def test_fmi3_held_force_input_against_the_closed_form(cli, runtime, tmp_path):
+    fmu = export(cli, FMU_NETLISTS / "mass_damper.net", tmp_path / "md3.fmu", "--input", "fin", "--fmi", "3")
+    signal = np.array([(0.0, 10.0), (3.0, 10.0)], dtype=[("time", float), ("fin", float)])
+    result = simulate_fmu(str(fmu), output_interval=0.01, input=signal, output=["v"])
+    m, b = 2.0, 4.0
+    exact = 10.0 / b * (1 - np.exp(-b * result["time"] / m))
+    assert np.max(np.abs(result["v"] - exact)) <= 1e-6 * np.max(np.abs(exact))
+
+
+def test_fmi3_wrong_token_and_late_parameter_are_errors(cli, runtime, tmp_path, capsys):
+    from fmpy.fmi3 import FMU3Slave
+
+    fmu = export(cli, FMU_NETLISTS / "mass_damper.net", tmp_path / "md3.fmu", "--fmi", "3")
+    unzipped = fmpy.extract(str(fmu))
+    md = read_model_description(str(fmu))
+    wrong = FMU3Slave(guid="{00000000-0000-0000-0000-000000000000}", unzipDirectory=unzipped,
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="wrong")
+    with pytest.raises(Exception):
+        wrong.instantiate()
+    assert "does not match this FMU's" in capsys.readouterr().out
+    slave = FMU3Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier,
+                      instanceName="checked")
+    slave.instantiate()
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    slave.enterInitializationMode(startTime=0.0)
+    slave.exitInitializationMode()
+    with pytest.raises(Exception):
+        slave.setFloat64([vr["m"]], [3.0])
+    assert "is fixed" in capsys.readouterr().out
+    slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.5)
+    assert slave.getFloat64([vr["time"]])[0] == pytest.approx(0.5)
+    slave.terminate()
+    slave.freeInstance()

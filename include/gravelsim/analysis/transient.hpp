@@ -62,9 +62,8 @@ public:
 // Starts at t = 0 from the operating point (or UIC) and hands `sink` the row
 // at 0; spec.tran->tstop bounds every advance. With `stop_at_rows` (the
 // sources may change at every row) no step crosses the last row asked for;
-// without it rows are interpolated, exactly as run_transient's.
-// Networks with nonlinear elements or without states are refused
-// (SimulationError), for now.
+// without it rows are interpolated, exactly as run_transient's. Networks
+// without states are refused (SimulationError), for now.
 std::unique_ptr<SteppedTransient> start_stepped_transient(const MnaSystem& system, const AnalysisSpec& spec,
                                                           TransientSink& sink, bool stop_at_rows);
 

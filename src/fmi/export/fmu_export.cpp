@@ -66,11 +66,11 @@ std::string content_guid(const std::vector<std::string>& parts) {
                        b & 0xffffffffffffULL);
 }
 
-std::filesystem::path default_runtime() {
+std::filesystem::path default_runtime(int fmi_version) {
     std::error_code ec;
     const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
     if (ec) throw ExportError("cannot find the FMU runtime: give its path with --runtime");
-    return exe.parent_path() / "libgravelsim_fmi2.so";
+    return exe.parent_path() / fmt::format("libgravelsim_fmi{}.so", fmi_version);
 }
 
 // Each file the netlist reads, by its path inside resources/: relative to
@@ -96,20 +96,26 @@ std::vector<std::pair<std::string, std::filesystem::path>> bundled_files(const s
 }
 
 void write(const FmuExportRequest& request, std::FILE* messages) {
-    if (request.fmi_version != 2)
-        throw ExportError(fmt::format("FMI {} is not supported yet; gravelsim writes FMI 2.0 FMUs (--fmi 2)",
+    if (request.fmi_version != 2 && request.fmi_version != 3)
+        throw ExportError(fmt::format("FMI {} does not exist; gravelsim writes FMI 2.0 (--fmi 2) and 3.0 (--fmi 3) FMUs",
                                       request.fmi_version));
+    const bool fmi3 = request.fmi_version == 3;
     const std::vector<api::Override> parameters = read_parameters(request.parameters);
     const api::LoadedNetlist netlist = api::LoadedNetlist::from_file(request.netlist, parameters);
     const api::CoSimulationInterface interface = api::CoSimulation::describe(netlist, request.inputs);
     const std::vector<api::FmuVariable> variables = api::fmu_variables(interface);
+    if (fmi3)
+        for (const auto& v : variables)
+            if (v.name == "time")
+                throw ExportError("a variable is named 'time', which FMI 3.0 keeps for the independent variable: "
+                                  "rename it");
     {
         // The start solved once here, so that an FMU the runtime would refuse is never written.
         api::CoSimulationSetup setup;
         setup.inputs = request.inputs;
         (void)api::CoSimulation(netlist, setup);
     }
-    const std::filesystem::path runtime = request.runtime.value_or(default_runtime());
+    const std::filesystem::path runtime = request.runtime.value_or(default_runtime(request.fmi_version));
     if (!std::filesystem::is_regular_file(runtime))
         throw ExportError(fmt::format("the FMU runtime {} is missing (it is built beside gravelsim)", runtime.string()));
     const auto files = bundled_files(interface.files);
@@ -118,7 +124,7 @@ void write(const FmuExportRequest& request, std::FILE* messages) {
     manifest.netlist = files.front().first;
     manifest.parameters = parameters;
     for (const auto& input : interface.inputs) manifest.inputs.push_back(input.element);
-    std::vector<std::string> hashed{GRAVELSIM_VERSION, api::write_manifest([&] {
+    std::vector<std::string> hashed{GRAVELSIM_VERSION, fmt::format("fmi{}", request.fmi_version), api::write_manifest([&] {
                                         api::FmuManifest m = manifest;
                                         m.guid = "-";
                                         return m;
@@ -140,8 +146,9 @@ void write(const FmuExportRequest& request, std::FILE* messages) {
     temporary += ".partial";
     try {
         ZipArchive zip(temporary);
-        zip.add_text("modelDescription.xml", model_description_xml(model, interface, variables));
-        zip.add_file("binaries/linux64/" + model.model_identifier + ".so", runtime);
+        zip.add_text("modelDescription.xml", fmi3 ? model_description_fmi3_xml(model, interface, variables)
+                                                  : model_description_xml(model, interface, variables));
+        zip.add_file((fmi3 ? "binaries/x86_64-linux/" : "binaries/linux64/") + model.model_identifier + ".so", runtime);
         zip.add_text("resources/gravelsim-fmu.txt", api::write_manifest(manifest));
         for (const auto& [name, path] : files) zip.add_file("resources/" + name, path);
         zip.close();
@@ -152,8 +159,9 @@ void write(const FmuExportRequest& request, std::FILE* messages) {
         throw;
     }
     if (messages != nullptr)
-        std::fputs(fmt::format("gravelsim: wrote {} (FMI 2.0 Co-Simulation, {} parameters, {} inputs, {} outputs)\n",
-                               request.output.string(), interface.parameters.size(), interface.inputs.size(),
+        std::fputs(fmt::format("gravelsim: wrote {} (FMI {}.0 Co-Simulation, {} parameters, {} inputs, {} outputs)\n",
+                               request.output.string(), request.fmi_version, interface.parameters.size(),
+                               interface.inputs.size(),
                                interface.outputs.size())
                        .c_str(),
                    messages);

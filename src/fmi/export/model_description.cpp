@@ -45,7 +45,60 @@ std::string variable_xml(const api::FmuVariable& v, const api::CoSimulationInter
     return {};
 }
 
+std::string variable_fmi3_xml(const api::FmuVariable& v, const api::CoSimulationInterface& interface) {
+    const std::string head =
+        fmt::format("    <Float64 name=\"{}\" valueReference=\"{}\"", escaped(v.name), v.value_reference);
+    switch (v.kind) {
+    case api::FmuVariableKind::parameter:
+        return head + fmt::format(" causality=\"parameter\" variability=\"fixed\" initial=\"exact\" "
+                                  "description=\"top-level .param\" start=\"{}\"/>\n",
+                                  number(interface.parameters[v.index].value));
+    case api::FmuVariableKind::calculated_parameter:
+        return head + " causality=\"calculatedParameter\" variability=\"fixed\" initial=\"calculated\" "
+                      "description=\"top-level .param defined by an expression\"/>\n";
+    case api::FmuVariableKind::input:
+        return head + fmt::format(" causality=\"input\" variability=\"continuous\" description=\"the value of "
+                                  "independent source {}\" start=\"{}\"/>\n",
+                                  escaped(v.name), number(interface.inputs[v.index].start));
+    case api::FmuVariableKind::output:
+        return head + " causality=\"output\" variability=\"continuous\" initial=\"calculated\" "
+                      "description=\".print tran column\"/>\n";
+    }
+    return {};
+}
+
 }  // namespace
+
+std::string model_description_fmi3_xml(const ModelDescriptionInput& model, const api::CoSimulationInterface& interface,
+                                       const std::vector<api::FmuVariable>& variables) {
+    std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+    xml += fmt::format("<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{}\" instantiationToken=\"{}\" "
+                       "description=\"{}\" generationTool=\"gravelsim {}\" variableNamingConvention=\"flat\">\n",
+                       escaped(model.model_name), model.guid, escaped(model.description), GRAVELSIM_VERSION);
+    xml += fmt::format("  <CoSimulation modelIdentifier=\"{}\" canHandleVariableCommunicationStepSize=\"true\" "
+                       "canGetAndSetFMUState=\"false\" canSerializeFMUState=\"false\" "
+                       "providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\" "
+                       "hasEventMode=\"false\"/>\n",
+                       model.model_identifier);
+    xml += "  <LogCategories>\n    <Category name=\"logStatusWarning\"/>\n    <Category name=\"logStatusError\"/>\n"
+           "  </LogCategories>\n";
+    xml += fmt::format("  <DefaultExperiment startTime=\"0\" stopTime=\"{}\" tolerance=\"{}\" stepSize=\"{}\"/>\n",
+                       number(interface.tstop), number(interface.reltol), number(interface.tstep));
+    xml += "  <ModelVariables>\n";
+    xml += fmt::format("    <Float64 name=\"time\" valueReference=\"{}\" causality=\"independent\" "
+                       "variability=\"continuous\" description=\"simulation time\"/>\n",
+                       variables.size());
+    for (const auto& v : variables) xml += variable_fmi3_xml(v, interface);
+    xml += "  </ModelVariables>\n  <ModelStructure>\n";
+    for (const auto& v : variables)
+        if (v.kind == api::FmuVariableKind::output)
+            xml += fmt::format("    <Output valueReference=\"{}\"/>\n", v.value_reference);
+    for (const auto& v : variables)
+        if (v.kind == api::FmuVariableKind::output || v.kind == api::FmuVariableKind::calculated_parameter)
+            xml += fmt::format("    <InitialUnknown valueReference=\"{}\"/>\n", v.value_reference);
+    xml += "  </ModelStructure>\n</fmiModelDescription>\n";
+    return xml;
+}
 
 std::string model_description_xml(const ModelDescriptionInput& model, const api::CoSimulationInterface& interface,
                                   const std::vector<api::FmuVariable>& variables) {

@@ -15,7 +15,13 @@ struct ModelDescriptionInput {
     std::string description;
 };
 
+// FMI 2.0.
 std::string model_description_xml(const ModelDescriptionInput& model, const api::CoSimulationInterface& interface,
                                   const std::vector<api::FmuVariable>& variables);
+
+// FMI 3.0: the same variables as Float64, and the independent variable
+// `time` at value reference variables.size().
+std::string model_description_fmi3_xml(const ModelDescriptionInput& model, const api::CoSimulationInterface& interface,
+                                       const std::vector<api::FmuVariable>& variables);
 
 }  // namespace gravelsim::fmi

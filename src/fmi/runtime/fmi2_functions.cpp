@@ -8,11 +8,14 @@
 
 #include "fmi2Functions.h"
 #include "fmu_instance.hpp"
+#include "resource_uri.hpp"
 
 namespace {
 
 using gravelsim::fmi::FmuError;
 using gravelsim::fmi::FmuInstance;
+using gravelsim::fmi::FmuLogger;
+using gravelsim::fmi::resource_path;
 
 FmuInstance* instance(fmi2Component c) { return static_cast<FmuInstance*>(c); }
 
@@ -24,9 +27,9 @@ fmi2Status guarded(fmi2Component c, const char* call, Body body) noexcept {
         body(*fmu);
         return fmi2OK;
     } catch (const std::exception& e) {
-        fmu->log(fmi2Error, std::string(call) + ": " + e.what());
+        fmu->log(true, std::string(call) + ": " + e.what());
     } catch (...) {
-        fmu->log(fmi2Error, std::string(call) + ": unknown failure");
+        fmu->log(true, std::string(call) + ": unknown failure");
     }
     return fmi2Error;
 }
@@ -34,7 +37,7 @@ fmi2Status guarded(fmi2Component c, const char* call, Body body) noexcept {
 fmi2Status refuse(fmi2Component c, const char* call, const char* why) noexcept {
     if (c == nullptr) return fmi2Error;
     try {
-        instance(c)->log(fmi2Error, std::string(call) + ": " + why);
+        instance(c)->log(true, std::string(call) + ": " + why);
     } catch (...) {
     }
     return fmi2Error;
@@ -43,27 +46,6 @@ fmi2Status refuse(fmi2Component c, const char* call, const char* why) noexcept {
 constexpr const char* not_model_exchange = "this FMU is for Co-Simulation only (no Model Exchange interface)";
 constexpr const char* no_saved_states =
     "saving and restoring the FMU state is not supported (canGetAndSetFMUstate is false)";
-
-// "file:///a/b%20c/resources" or "file:/a/b/resources" (FMI 2.0 allows both) to a path.
-std::string resource_path(const char* uri) {
-    std::string s = uri != nullptr ? uri : "";
-    if (s.rfind("file://", 0) == 0) {
-        s = s.substr(7);
-        if (s.rfind("localhost/", 0) == 0) s = s.substr(9);
-    } else if (s.rfind("file:", 0) == 0) {
-        s = s.substr(5);
-    }
-    std::string out;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        if (s[i] == '%' && i + 2 < s.size()) {
-            out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-            i += 2;
-        } else {
-            out += s[i];
-        }
-    }
-    return out;
-}
 
 void log_without_instance(const fmi2CallbackFunctions* functions, fmi2String name, const std::string& message) {
     if (functions == nullptr || functions->logger == nullptr) return;
@@ -95,8 +77,14 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
             log_without_instance(functions, instanceName, "fmi2Instantiate: no GUID or resource location given");
             return nullptr;
         }
-        return new FmuInstance(instanceName != nullptr ? instanceName : "", *functions, loggingOn != fmi2False,
-                               fmuGUID, resource_path(fmuResourceLocation));
+        // The importer's logger with its own environment and this instance's name.
+        FmuLogger logger = [callbacks = *functions, name = std::string(instanceName != nullptr ? instanceName : "")](
+                               bool error, const std::string& message) {
+            if (callbacks.logger == nullptr) return;
+            callbacks.logger(callbacks.componentEnvironment, name.c_str(), error ? fmi2Error : fmi2Warning,
+                             error ? "logStatusError" : "logStatusWarning", "%s", message.c_str());
+        };
+        return new FmuInstance(std::move(logger), loggingOn != fmi2False, fmuGUID, resource_path(fmuResourceLocation));
     } catch (const std::exception& e) {
         log_without_instance(functions, instanceName, std::string("fmi2Instantiate: ") + e.what());
     } catch (...) {

@@ -24,9 +24,9 @@ bool same_time(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1
 
 }  // namespace
 
-FmuInstance::FmuInstance(std::string name, const fmi2CallbackFunctions& callbacks, bool logging,
-                         const std::string& guid, const std::filesystem::path& resources)
-    : name_(std::move(name)), callbacks_(callbacks), logging_(logging), resources_(resources) {
+FmuInstance::FmuInstance(FmuLogger logger, bool logging, const std::string& guid,
+                         const std::filesystem::path& resources)
+    : logger_(std::move(logger)), logging_(logging), resources_(resources) {
     try {
         manifest_ = api::read_manifest(read_text(resources_ / "gravelsim-fmu.txt"));
     } catch (const std::runtime_error& e) {
@@ -48,26 +48,25 @@ FmuInstance::FmuInstance(std::string name, const fmi2CallbackFunctions& callback
     input_slopes_.assign(interface_.inputs.size(), std::nullopt);
 }
 
-void FmuInstance::log(fmi2Status status, const std::string& message) const {
-    if (callbacks_.logger == nullptr) return;
-    if (status == fmi2Warning && !logging_) return;
-    const char* category = status == fmi2Error || status == fmi2Fatal ? "logStatusError" : "logStatusWarning";
-    callbacks_.logger(callbacks_.componentEnvironment, name_.c_str(), status, category, "%s", message.c_str());
+void FmuInstance::log(bool error, const std::string& message) const {
+    if (!logger_ || (!error && !logging_)) return;
+    logger_(error, message);
 }
 
-void FmuInstance::require(bool allowed, const char* call) const {
+// The C entry point names the call; this says why it is refused.
+void FmuInstance::require(bool allowed) const {
     if (phase_ == Phase::failed)
-        throw FmuError(fmt::format("{}: the instance failed earlier; only fmi2Reset or fmi2FreeInstance may follow", call));
+        throw FmuError("the instance failed earlier; only a reset or freeing the instance may follow");
     if (!allowed) {
-        const char* phase = phase_ == Phase::instantiated     ? "after fmi2Instantiate"
+        const char* phase = phase_ == Phase::instantiated     ? "after instantiation, before initialization mode"
                             : phase_ == Phase::initialization ? "in initialization mode"
-                            : phase_ == Phase::stepping       ? "after fmi2ExitInitializationMode"
-                                                              : "after fmi2Terminate";
-        throw FmuError(fmt::format("{} may not be called {}", call, phase));
+                            : phase_ == Phase::stepping       ? "after initialization"
+                                                              : "after terminate";
+        throw FmuError(fmt::format("not allowed {}", phase));
     }
 }
 
-const api::FmuVariable& FmuInstance::variable(fmi2ValueReference vr) const {
+const api::FmuVariable& FmuInstance::variable(std::uint32_t vr) const {
     if (vr >= variables_.size())
         throw FmuError(fmt::format("no variable has value reference {} (this FMU has {})", vr, variables_.size()));
     return variables_[vr];
@@ -75,7 +74,7 @@ const api::FmuVariable& FmuInstance::variable(fmi2ValueReference vr) const {
 
 void FmuInstance::setup_experiment(bool tolerance_defined, double tolerance, double start, bool stop_defined,
                                    double stop) {
-    require(phase_ == Phase::instantiated, "fmi2SetupExperiment");
+    require(phase_ == Phase::instantiated);
     if (start != 0.0) throw FmuError(fmt::format("a gravelsim FMU starts at t = 0, not at {}", start));
     if (tolerance_defined) {
         if (!(tolerance > 0.0 && tolerance < 1.0)) throw FmuError(fmt::format("tolerance {} is not in (0, 1)", tolerance));
@@ -88,7 +87,7 @@ void FmuInstance::setup_experiment(bool tolerance_defined, double tolerance, dou
 }
 
 void FmuInstance::enter_initialization() {
-    require(phase_ == Phase::instantiated, "fmi2EnterInitializationMode");
+    require(phase_ == Phase::instantiated);
     phase_ = Phase::initialization;
 }
 
@@ -109,7 +108,7 @@ void FmuInstance::start() {
 }
 
 void FmuInstance::exit_initialization() {
-    require(phase_ == Phase::initialization, "fmi2ExitInitializationMode");
+    require(phase_ == Phase::initialization);
     if (!run_) start();
     for (std::size_t i = 0; i < input_slopes_.size(); ++i)
         if (input_slopes_[i]) run_->set_input_slope(i, *input_slopes_[i]);
@@ -117,7 +116,7 @@ void FmuInstance::exit_initialization() {
 }
 
 void FmuInstance::terminate() {
-    require(phase_ == Phase::stepping || phase_ == Phase::initialization, "fmi2Terminate");
+    require(phase_ == Phase::stepping || phase_ == Phase::initialization);
     phase_ = Phase::terminated;
 }
 
@@ -133,9 +132,13 @@ void FmuInstance::reset() {
 
 double FmuInstance::time() const { return run_ ? run_->time() : 0.0; }
 
-void FmuInstance::get_real(const fmi2ValueReference vr[], std::size_t n, fmi2Real values[]) {
-    require(true, "fmi2GetReal");
+void FmuInstance::get_real(const std::uint32_t vr[], std::size_t n, double values[]) {
+    require(true);
     for (std::size_t k = 0; k < n; ++k) {
+        if (vr[k] == time_reference()) {
+            values[k] = time();
+            continue;
+        }
         const api::FmuVariable& v = variable(vr[k]);
         switch (v.kind) {
         case api::FmuVariableKind::parameter:
@@ -147,9 +150,7 @@ void FmuInstance::get_real(const fmi2ValueReference vr[], std::size_t n, fmi2Rea
             // Known once the start is solved: in initialization mode that is now.
             if (!run_) {
                 if (phase_ != Phase::initialization)
-                    throw FmuError(fmt::format("'{}' is computed in initialization mode; call "
-                                               "fmi2EnterInitializationMode first",
-                                               v.name));
+                    throw FmuError(fmt::format("'{}' is computed in initialization mode; enter it first", v.name));
                 start();
             }
             values[k] = v.kind == api::FmuVariableKind::output ? run_->outputs()[v.index] : run_->parameters()[v.index];
@@ -161,15 +162,15 @@ void FmuInstance::get_real(const fmi2ValueReference vr[], std::size_t n, fmi2Rea
     }
 }
 
-void FmuInstance::set_real(const fmi2ValueReference vr[], std::size_t n, const fmi2Real values[]) {
-    require(phase_ != Phase::terminated, "fmi2SetReal");
+void FmuInstance::set_real(const std::uint32_t vr[], std::size_t n, const double values[]) {
+    require(phase_ != Phase::terminated);
     for (std::size_t k = 0; k < n; ++k) {
         const api::FmuVariable& v = variable(vr[k]);
         if (!std::isfinite(values[k])) throw FmuError(fmt::format("'{}' set to {}, not a finite number", v.name, values[k]));
         switch (v.kind) {
         case api::FmuVariableKind::parameter:
             if (phase_ == Phase::stepping)
-                throw FmuError(fmt::format("parameter '{}' is fixed: set it before fmi2ExitInitializationMode", v.name));
+                throw FmuError(fmt::format("parameter '{}' is fixed: set it before initialization ends", v.name));
             parameter_values_[v.index] = values[k];
             run_.reset();  // a start solved for other values is stale
             break;
@@ -188,9 +189,9 @@ void FmuInstance::set_real(const fmi2ValueReference vr[], std::size_t n, const f
     }
 }
 
-void FmuInstance::set_input_derivatives(const fmi2ValueReference vr[], std::size_t n, const fmi2Integer order[],
-                                        const fmi2Real values[]) {
-    require(phase_ == Phase::stepping || phase_ == Phase::initialization, "fmi2SetRealInputDerivatives");
+void FmuInstance::set_input_derivatives(const std::uint32_t vr[], std::size_t n, const std::int32_t order[],
+                                        const double values[]) {
+    require(phase_ == Phase::stepping || phase_ == Phase::initialization);
     for (std::size_t k = 0; k < n; ++k) {
         const api::FmuVariable& v = variable(vr[k]);
         if (v.kind != api::FmuVariableKind::input) throw FmuError(fmt::format("'{}' is not an input", v.name));
@@ -206,9 +207,9 @@ void FmuInstance::set_input_derivatives(const fmi2ValueReference vr[], std::size
 }
 
 void FmuInstance::do_step(double current, double h) {
-    require(phase_ == Phase::stepping, "fmi2DoStep");
+    require(phase_ == Phase::stepping);
     if (!same_time(current, run_->time()))
-        throw FmuError(fmt::format("fmi2DoStep at t = {:.17g} s, but the FMU is at t = {:.17g} s (gravelsim FMUs "
+        throw FmuError(fmt::format("a step from t = {:.17g} s, but the FMU is at t = {:.17g} s (gravelsim FMUs "
                                    "cannot go back without a saved state)",
                                    current, run_->time()));
     try {
