@@ -11,42 +11,16 @@
 #include "gravelsim/driver/sweep.hpp"
 #include "gravelsim/elaborate/elaborator.hpp"
 #include "gravelsim/mna/mna_system.hpp"
-#include "gravelsim/mna/topology_check.hpp"
 #include "gravelsim/netlist/parser.hpp"
 #include "gravelsim/output/csv_writer.hpp"
 #include "analysis_outputs.hpp"
 #include "progress_line.hpp"
+#include "run_checks.hpp"
 #include "unfinished_run.hpp"
 
 
 namespace gravelsim {
 namespace {
-
-// --param values live in a pseudo-file so their errors get a caret too.
-std::optional<std::vector<ParameterOverride>> read_overrides(const std::vector<std::string>& written,
-                                                             SourceManager& sources, Diagnostics& diags) {
-    std::string text;
-    for (const auto& w : written) text += w + "\n";
-    std::uint32_t file = sources.add("<command line>", text);
-    std::vector<ParameterOverride> overrides;
-    bool ok = true;
-    for (std::size_t i = 0; i < written.size(); ++i) {
-        const std::string& w = written[i];
-        auto line = static_cast<std::uint32_t>(i + 1);
-        auto eq = w.find('=');
-        if (eq == std::string::npos || eq == 0 || eq + 1 == w.size()) {
-            diags.error(SourceLoc{file, line, 1, static_cast<std::uint32_t>(w.size())},
-                        fmt::format("--param expects NAME=VALUE, got '{}'", w));
-            ok = false;
-            continue;
-        }
-        netlist::Value value{w.substr(eq + 1), SourceLoc{file, line, static_cast<std::uint32_t>(eq + 2),
-                                                         static_cast<std::uint32_t>(w.size() - eq - 1)}};
-        overrides.push_back({w.substr(0, eq), std::move(value), SourceLoc{file, line, 1, static_cast<std::uint32_t>(eq)}});
-    }
-    if (!ok) return std::nullopt;
-    return overrides;
-}
 
 // -o BASE with several analyses: BASE.tran.csv, BASE.ac.csv, ... (a
 // trailing .csv on BASE is dropped so -o run.csv gives run.tran.csv).
@@ -82,7 +56,7 @@ int report_bad_input(const Diagnostics& diags, const SourceManager& sources, con
 int run_netlist(const RunRequest& request, std::FILE* messages) {
     SourceManager sources;
     Diagnostics diags;
-    auto overrides = read_overrides(request.parameters, sources, diags);
+    auto overrides = read_overrides(request.parameters, "<command line>", sources, diags);
     if (!overrides) {
         report(diags, sources, messages);
         return exit_bad_input;
@@ -100,14 +74,7 @@ int run_netlist(const RunRequest& request, std::FILE* messages) {
     options.overrides = std::move(*overrides);
     options.sources = &sources;
     std::unique_ptr<Circuit> circuit = elaborate_consuming(parsed, options, diags);
-    if (!diags.has_errors()) {
-        bool needs_op = (circuit->analysis.tran && !circuit->analysis.tran->uic) || circuit->analysis.op;
-        check_topology(*circuit, needs_op, diags);
-    }
-    if (!diags.has_errors() && !request.check_only && !circuit->analysis.tran && !circuit->analysis.ac &&
-        !circuit->analysis.op && !circuit->analysis.modes) {
-        diags.error(parsed.title_loc, "nothing to run: the netlist has no .tran, .ac, .op or .modes card");
-    }
+    if (circuit) check_runnable(*circuit, parsed.title_loc, request.check_only, diags);
     if (diags.has_errors()) return report_bad_input(diags, sources, request.netlist, messages);
     report(diags, sources, messages);
     if (request.check_only) {

@@ -9,11 +9,11 @@
 #include "gravelsim/diag/source_manager.hpp"
 #include "gravelsim/elaborate/elaborator.hpp"
 #include "gravelsim/mna/mna_system.hpp"
-#include "gravelsim/mna/topology_check.hpp"
 #include "gravelsim/netlist/parser.hpp"
 #include "gravelsim/output/table_writer.hpp"
 #include "analysis_outputs.hpp"
 #include "netlist_state.hpp"
+#include "run_checks.hpp"
 
 namespace gravelsim::api {
 
@@ -50,26 +50,6 @@ void detail::throw_bad_input(const Diagnostics& diags, const SourceManager& sour
     throw NetlistError(diags.render(sources), diagnostics_of(diags, sources));
 }
 
-namespace {
-
-// Overrides live in a pseudo-file, as the CLI's --param, so their errors point at them.
-std::vector<ParameterOverride> read_overrides(const std::vector<Override>& given, SourceManager& sources) {
-    std::string text;
-    for (const auto& o : given) text += fmt::format("{}={}\n", o.name, o.value);
-    const std::uint32_t file = sources.add("<parameters>", text);
-    std::vector<ParameterOverride> out;
-    for (std::size_t i = 0; i < given.size(); ++i) {
-        const auto line = static_cast<std::uint32_t>(i + 1);
-        const auto name_width = static_cast<std::uint32_t>(given[i].name.size());
-        netlist::Value value{given[i].value, SourceLoc{file, line, name_width + 2,
-                                                        static_cast<std::uint32_t>(given[i].value.size())}};
-        out.push_back({given[i].name, std::move(value), SourceLoc{file, line, 1, name_width}});
-    }
-    return out;
-}
-
-}  // namespace
-
 namespace detail {
 
 Elaborated elaborate_with(const LoadedNetlist::State& state, const std::vector<Override>& extra,
@@ -81,18 +61,16 @@ Elaborated elaborate_with(const LoadedNetlist::State& state, const std::vector<O
         if (same != all.end()) *same = o;
         else all.push_back(o);
     }
+    std::vector<std::string> written;
+    for (const auto& o : all) written.push_back(o.name + "=" + o.value);
+    auto overrides = read_overrides(written, "<parameters>", e.sources, e.diags);
+    if (!overrides) throw_bad_input(e.diags, e.sources);
     ElaborationOptions options;
-    options.overrides = read_overrides(all, e.sources);
+    options.overrides = std::move(*overrides);
     options.sources = &e.sources;
     options.external_inputs = std::move(inputs);
     e.circuit = elaborate(state.parsed, options, e.diags);
-    if (!e.diags.has_errors()) {
-        const AnalysisSpec& spec = e.circuit->analysis;
-        check_topology(*e.circuit, (spec.tran && !spec.tran->uic) || spec.op, e.diags);
-    }
-    if (!e.diags.has_errors() && !e.circuit->analysis.tran && !e.circuit->analysis.ac && !e.circuit->analysis.op &&
-        !e.circuit->analysis.modes)
-        e.diags.error(state.parsed.title_loc, "nothing to run: the netlist has no .tran, .ac, .op or .modes card");
+    if (e.circuit) check_runnable(*e.circuit, state.parsed.title_loc, false, e.diags);
     if (e.diags.has_errors()) throw_bad_input(e.diags, e.sources);
     return e;
 }

@@ -1,0 +1,43 @@
+#include "run_checks.hpp"
+
+#include <fmt/format.h>
+
+#include "gravelsim/mna/topology_check.hpp"
+
+namespace gravelsim {
+
+std::optional<std::vector<ParameterOverride>> read_overrides(const std::vector<std::string>& written,
+                                                             std::string_view pseudo_file, SourceManager& sources,
+                                                             Diagnostics& diags) {
+    std::string text;
+    for (const auto& w : written) text += w + "\n";
+    const std::uint32_t file = sources.add(std::string(pseudo_file), text);
+    std::vector<ParameterOverride> overrides;
+    bool ok = true;
+    for (std::size_t i = 0; i < written.size(); ++i) {
+        const std::string& w = written[i];
+        const auto line = static_cast<std::uint32_t>(i + 1);
+        const auto eq = w.find('=');
+        if (eq == std::string::npos || eq == 0 || eq + 1 == w.size()) {
+            diags.error(SourceLoc{file, line, 1, static_cast<std::uint32_t>(w.size())},
+                        fmt::format("--param expects NAME=VALUE, got '{}'", w));
+            ok = false;
+            continue;
+        }
+        netlist::Value value{w.substr(eq + 1), SourceLoc{file, line, static_cast<std::uint32_t>(eq + 2),
+                                                         static_cast<std::uint32_t>(w.size() - eq - 1)}};
+        overrides.push_back({w.substr(0, eq), std::move(value), SourceLoc{file, line, 1, static_cast<std::uint32_t>(eq)}});
+    }
+    if (!ok) return std::nullopt;
+    return overrides;
+}
+
+void check_runnable(const Circuit& circuit, SourceLoc title_loc, bool check_only, Diagnostics& diags) {
+    if (diags.has_errors()) return;
+    const AnalysisSpec& spec = circuit.analysis;
+    check_topology(circuit, (spec.tran && !spec.tran->uic) || spec.op, diags);
+    if (!diags.has_errors() && !check_only && !spec.tran && !spec.ac && !spec.op && !spec.modes)
+        diags.error(title_loc, "nothing to run: the netlist has no .tran, .ac, .op or .modes card");
+}
+
+}  // namespace gravelsim
