@@ -93,6 +93,19 @@ std::optional<double> CardReader::option(std::string_view key, bool spice_suffix
     return std::nullopt;
 }
 
+bool CardReader::option_into(std::string_view key, double& into, bool spice_suffixes) {
+    if (find_option(key) == nullptr) return true;
+    auto v = option(key, spice_suffixes);
+    if (v) into = *v;
+    return v.has_value();
+}
+
+bool CardReader::option_into(std::string_view key, std::optional<double>& into, bool spice_suffixes) {
+    if (find_option(key) == nullptr) return true;
+    into = option(key, spice_suffixes);
+    return into.has_value();
+}
+
 std::optional<double> CardReader::option_si(std::string_view key, std::string_view unit) {
     for (std::size_t i = 0; i < card_.items.size(); ++i) {
         const auto& item = card_.items[i];

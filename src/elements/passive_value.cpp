@@ -64,27 +64,15 @@ std::optional<double> geometric_value(CardReader& reader, PassiveKind kind, cons
 std::optional<double> temperature_factor(CardReader& reader, PassiveKind kind, const DeviceModel* model) {
     auto from_model = [&](const char* p, double fallback) { return model != nullptr ? model->get(p) : fallback; };
     double tc1 = from_model("TC1", 0.0), tc2 = from_model("TC2", 0.0);
-    if (reader.find_option("tc1") != nullptr) {
-        auto v = reader.option("tc1");
-        if (!v) return std::nullopt;
-        tc1 = *v;
-    }
-    if (reader.find_option("tc2") != nullptr) {
-        auto v = reader.option("tc2");
-        if (!v) return std::nullopt;
-        tc2 = *v;
-    }
-    double temperature = circuit_temperature;
-    if (reader.find_option("dtemp") != nullptr) {
-        auto v = reader.option("dtemp");
-        if (!v) return std::nullopt;
-        temperature += *v;
-    }
-    if (reader.find_option("temp") != nullptr) {
-        auto v = reader.option("temp");
-        if (!v) return std::nullopt;
-        temperature = *v;
-    }
+    double dtemp = 0.0;
+    std::optional<double> temp;
+    bool ok = reader.option_into("tc1", tc1);
+    ok = reader.option_into("tc2", tc2) && ok;
+    ok = reader.option_into("dtemp", dtemp) && ok;
+    ok = reader.option_into("temp", temp) && ok;
+    if (!ok) return std::nullopt;
+    // TEMP= is the instance's temperature; DTEMP= is relative to the circuit's.
+    const double temperature = temp.value_or(circuit_temperature + dtemp);
     const double dt = temperature - from_model("TNOM", circuit_temperature);
     const double tce = kind == PassiveKind::resistor ? from_model("TCE", 0.0) : 0.0;
     if (tce != 0.0) return std::pow(1.01, tce * dt);
@@ -138,14 +126,8 @@ std::optional<TwoTerminal> read_two_terminal(CardReader& reader, PassiveKind kin
     }
     std::optional<double> length, width;
     if (t.geometric) {
-        if (reader.find_option("l") != nullptr) {
-            length = reader.option("l");
-            ok = ok && length.has_value();
-        }
-        if (reader.find_option("w") != nullptr) {
-            width = reader.option("w");
-            ok = ok && width.has_value();
-        }
+        ok = reader.option_into("l", length) && ok;
+        ok = reader.option_into("w", width) && ok;
     }
     auto factor = temperature_factor(reader, kind, model.get());
     ok = ok && factor.has_value();
@@ -169,10 +151,7 @@ std::optional<TwoTerminal> read_two_terminal(CardReader& reader, PassiveKind kin
         }
     }
     std::optional<double> ac_value;
-    if (kind == PassiveKind::resistor && reader.find_option("ac") != nullptr) {
-        ac_value = reader.option("ac");
-        ok = ok && ac_value.has_value();
-    }
+    if (kind == PassiveKind::resistor) ok = reader.option_into("ac", ac_value) && ok;
     if (ok && value) *value *= *factor;
     if (ok && ac_value) *ac_value *= *factor;
     for (const char* name : {"scale", "m"}) {

@@ -146,33 +146,12 @@ std::optional<SourceSpec> read_source_spec(CardReader& reader, bool spice_suffix
         else ok = false;
     }
     // ngspice's keyword forms: dc=, ac= (acmag=) and acphase=, and a PWL's TD= and R=.
-    if (reader.find_option("dc") != nullptr) {
-        auto v = reader.option("dc", spice_suffixes);
-        if (v) spec.dc = *v;
-        else ok = false;
-    }
-    for (const char* key : {"ac", "acmag"}) {
-        if (reader.find_option(key) == nullptr) continue;
-        auto v = reader.option(key, spice_suffixes);
-        if (v) spec.ac_magnitude = *v;
-        else ok = false;
-    }
-    if (reader.find_option("acphase") != nullptr) {
-        auto v = reader.option("acphase", spice_suffixes);
-        if (v) spec.ac_phase_degrees = *v;
-        else ok = false;
-    }
+    ok = reader.option_into("dc", spec.dc, spice_suffixes) && ok;
+    for (const char* key : {"ac", "acmag"}) ok = reader.option_into(key, spec.ac_magnitude, spice_suffixes) && ok;
+    ok = reader.option_into("acphase", spec.ac_phase_degrees, spice_suffixes) && ok;
     if (function && function->kind == "pwl") {
-        if (reader.find_option("td") != nullptr) {
-            auto v = reader.option("td", spice_suffixes);
-            if (v) pwl_timing.delay = *v;
-            else ok = false;
-        }
-        if (reader.find_option("r") != nullptr) {
-            auto v = reader.option("r", spice_suffixes);
-            if (v) pwl_timing.repeat_from = *v;
-            else ok = false;
-        }
+        ok = reader.option_into("td", pwl_timing.delay, spice_suffixes) && ok;
+        ok = reader.option_into("r", pwl_timing.repeat_from, spice_suffixes) && ok;
     }
     if (function && ok) {
         auto args = evaluate_all(reader, function->args, spice_suffixes);

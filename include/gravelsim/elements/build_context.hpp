@@ -74,6 +74,10 @@ public:
     // A named assignment anywhere after the positional items (IC=0); consumed.
     std::optional<double> option(std::string_view key, bool spice_suffixes = true);
     std::optional<double> option_si(std::string_view key, std::string_view unit);
+    // A named numeric option into `into` where it is given; false only when
+    // it is given and malformed (reported). Absent leaves `into` as it is.
+    bool option_into(std::string_view key, double& into, bool spice_suffixes = true);
+    bool option_into(std::string_view key, std::optional<double>& into, bool spice_suffixes = true);
     // A named option whose value is text (road=gravel); consumed.
     const netlist::Value* option_text(std::string_view key);
     [[nodiscard]] const netlist::Item* find_option(std::string_view key) const;
