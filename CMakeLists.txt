@@ -46,44 +46,6 @@ else()
   list(FILTER GRAVELSIM_SOURCES EXCLUDE REGEX "/src/driver/sweep_ranks_mpi\\.cpp$")
 endif()
 list(FILTER GRAVELSIM_SOURCES EXCLUDE REGEX "/src/fmi/")
-# The library's objects, position-independent so that the FMU runtime (a
-# shared object) links the same objects as the executable; fmt header-only,
-# so that nothing of fmt's is left for the loader to find.
-add_library(gravelsim_objects OBJECT ${GRAVELSIM_SOURCES})
-set_target_properties(gravelsim_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(gravelsim_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  $<TARGET_PROPERTY:SUNDIALS::idas_shared,INTERFACE_INCLUDE_DIRECTORIES>
-  $<TARGET_PROPERTY:SUNDIALS::KLU,INTERFACE_INCLUDE_DIRECTORIES>)
-# -fPIC alone would let GCC assume every global function may be interposed
-# at load time, and so not inline them: the executable's speed is kept.
-target_compile_options(gravelsim_objects PRIVATE -Wall -Wextra -Wpedantic
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
-target_compile_definitions(gravelsim_objects PUBLIC GRAVELSIM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gravelsim_objects PUBLIC Eigen3::Eigen fmt::fmt-header-only)
-# Linking the object library puts its objects into this archive (CMake links
-# an object library's objects into the targets that link it directly).
-add_library(gravelsim_core STATIC)
-target_link_libraries(gravelsim_core PUBLIC gravelsim_objects
-  SUNDIALS::idas_shared SUNDIALS::nvecserial_shared
-  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-  SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared)
-if(GRAVELSIM_WITH_MPI)
-  target_link_libraries(gravelsim_objects PUBLIC MPI::MPI_CXX)
-  target_compile_definitions(gravelsim_objects PUBLIC GRAVELSIM_WITH_MPI=1)
-endif()
-
-# The Python package's one binding file over the same library (pyproject.toml,
-# python/gravelsim); the module links the library in.
-if(GRAVELSIM_PYTHON)
-  find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
-  execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
-                  OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
-  find_package(nanobind CONFIG REQUIRED)
-  nanobind_add_module(_core NB_STATIC ${CMAKE_CURRENT_SOURCE_DIR}/python/_core.cpp)
-  target_link_libraries(_core PRIVATE gravelsim_core)
-  install(TARGETS _core LIBRARY DESTINATION gravelsim)
-endif()
-
 # FMU export (gravelsim fmu, docs/fmi.md). The runtime is the shared object
 # every exported FMU carries: the library's objects with SUNDIALS and KLU
 # linked statically, so that an FMU needs nothing but the C and C++ runtime;
@@ -118,28 +80,77 @@ if(GRAVELSIM_FMU AND NOT GRAVELSIM_PYTHON AND NOT GRAVELSIM_SANITIZE AND NOT GRA
     message(STATUS "static ${GRAVELSIM_FMU_MISSING} not found: gravelsim fmu is not built")
   else()
     set(GRAVELSIM_FMU_BUILT ON)
-    # One runtime per FMI version, the instance logic shared.
-    file(GLOB GRAVELSIM_FMU_RUNTIME_COMMON CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/runtime/*.cpp)
-    list(FILTER GRAVELSIM_FMU_RUNTIME_COMMON EXCLUDE REGEX "/fmi[23]_functions\\.cpp$")
-    foreach(version 2 3)
-      add_library(gravelsim_fmi${version} MODULE ${GRAVELSIM_FMU_RUNTIME_COMMON}
-                  ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/runtime/fmi${version}_functions.cpp)
-      target_include_directories(gravelsim_fmi${version} PRIVATE ${GRAVELSIM_FMI_INCLUDE})
-      target_compile_options(gravelsim_fmi${version} PRIVATE -Wall -Wextra -Wpedantic)
-      set_target_properties(gravelsim_fmi${version} PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
-      target_link_libraries(gravelsim_fmi${version} PRIVATE gravelsim_objects
-        -Wl,--start-group ${GRAVELSIM_FMU_ARCHIVES} -Wl,--end-group -Wl,--no-undefined
-        -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/runtime/exports_fmi${version}.map -lm)
-    endforeach()
-    # Writing an FMU (modelDescription.xml, the zip) is the command line's, not the runtime's.
-    file(GLOB GRAVELSIM_FMU_EXPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/export/*.cpp)
-    add_library(gravelsim_fmu_export STATIC ${GRAVELSIM_FMU_EXPORT_SOURCES})
-    target_compile_options(gravelsim_fmu_export PRIVATE -Wall -Wextra -Wpedantic)
-    target_include_directories(gravelsim_fmu_export PRIVATE ${GRAVELSIM_LIBZIP_INCLUDE})
-    target_link_libraries(gravelsim_fmu_export PUBLIC gravelsim_core PRIVATE ${GRAVELSIM_LIBZIP})
-    target_compile_definitions(gravelsim_fmu_export PUBLIC GRAVELSIM_WITH_FMU=1)
   endif()
 endif()
+
+# The library's objects, position-independent so that the FMU runtime (a
+# shared object) links the same objects as the executable. Where the runtime
+# is built fmt is header-only, so that nothing of fmt's is left for the
+# loader to find; that doubles the compile time of a file that formats, so
+# the builds without the runtime (sanitizers, fuzzing, the Python module)
+# link Debian's libfmt instead.
+add_library(gravelsim_objects OBJECT ${GRAVELSIM_SOURCES})
+set_target_properties(gravelsim_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(gravelsim_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  $<TARGET_PROPERTY:SUNDIALS::idas_shared,INTERFACE_INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:SUNDIALS::KLU,INTERFACE_INCLUDE_DIRECTORIES>)
+# -fPIC alone would let GCC assume every global function may be interposed
+# at load time, and so not inline them: the executable's speed is kept.
+target_compile_options(gravelsim_objects PRIVATE -Wall -Wextra -Wpedantic
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
+target_compile_definitions(gravelsim_objects PUBLIC GRAVELSIM_VERSION="${PROJECT_VERSION}")
+if(GRAVELSIM_FMU_BUILT)
+  target_link_libraries(gravelsim_objects PUBLIC Eigen3::Eigen fmt::fmt-header-only)
+else()
+  target_link_libraries(gravelsim_objects PUBLIC Eigen3::Eigen fmt::fmt)
+endif()
+# Linking the object library puts its objects into this archive (CMake links
+# an object library's objects into the targets that link it directly).
+add_library(gravelsim_core STATIC)
+target_link_libraries(gravelsim_core PUBLIC gravelsim_objects
+  SUNDIALS::idas_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+  SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared)
+if(GRAVELSIM_WITH_MPI)
+  target_link_libraries(gravelsim_objects PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(gravelsim_objects PUBLIC GRAVELSIM_WITH_MPI=1)
+endif()
+
+# The Python package's one binding file over the same library (pyproject.toml,
+# python/gravelsim); the module links the library in.
+if(GRAVELSIM_PYTHON)
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+                  OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+  find_package(nanobind CONFIG REQUIRED)
+  nanobind_add_module(_core NB_STATIC ${CMAKE_CURRENT_SOURCE_DIR}/python/_core.cpp)
+  target_link_libraries(_core PRIVATE gravelsim_core)
+  install(TARGETS _core LIBRARY DESTINATION gravelsim)
+endif()
+
+if(GRAVELSIM_FMU_BUILT)
+  # One runtime per FMI version, the instance logic shared.
+  file(GLOB GRAVELSIM_FMU_RUNTIME_COMMON CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/runtime/*.cpp)
+  list(FILTER GRAVELSIM_FMU_RUNTIME_COMMON EXCLUDE REGEX "/fmi[23]_functions\\.cpp$")
+  foreach(version 2 3)
+    add_library(gravelsim_fmi${version} MODULE ${GRAVELSIM_FMU_RUNTIME_COMMON}
+                ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/runtime/fmi${version}_functions.cpp)
+    target_include_directories(gravelsim_fmi${version} PRIVATE ${GRAVELSIM_FMI_INCLUDE})
+    target_compile_options(gravelsim_fmi${version} PRIVATE -Wall -Wextra -Wpedantic)
+    set_target_properties(gravelsim_fmi${version} PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
+    target_link_libraries(gravelsim_fmi${version} PRIVATE gravelsim_objects
+      -Wl,--start-group ${GRAVELSIM_FMU_ARCHIVES} -Wl,--end-group -Wl,--no-undefined
+      -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/runtime/exports_fmi${version}.map -lm)
+  endforeach()
+  # Writing an FMU (modelDescription.xml, the zip) is the command line's, not the runtime's.
+  file(GLOB GRAVELSIM_FMU_EXPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/export/*.cpp)
+  add_library(gravelsim_fmu_export STATIC ${GRAVELSIM_FMU_EXPORT_SOURCES})
+  target_compile_options(gravelsim_fmu_export PRIVATE -Wall -Wextra -Wpedantic)
+  target_include_directories(gravelsim_fmu_export PRIVATE ${GRAVELSIM_LIBZIP_INCLUDE})
+  target_link_libraries(gravelsim_fmu_export PUBLIC gravelsim_core PRIVATE ${GRAVELSIM_LIBZIP})
+  target_compile_definitions(gravelsim_fmu_export PUBLIC GRAVELSIM_WITH_FMU=1)
+endif()
+
 
 file(GLOB_RECURSE GRAVELSIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(gravelsim ${GRAVELSIM_CLI_SOURCES})
