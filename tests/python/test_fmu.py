@@ -353,3 +353,15 @@ def test_fmi3_wrong_token_and_late_parameter_are_errors(cli, runtime, tmp_path, 
     assert slave.getFloat64([vr["time"]])[0] == pytest.approx(0.5)
     slave.terminate()
     slave.freeInstance()
+
+
+def test_the_guid_follows_the_netlist_and_its_start_values(cli, runtime, tmp_path):
+    netlist = FMU_NETLISTS / "mass_damper.net"
+    guid = lambda fmu: read_model_description(str(fmu)).guid  # noqa: E731
+    first = guid(export(cli, netlist, tmp_path / "a.fmu"))
+    assert guid(export(cli, netlist, tmp_path / "b.fmu")) == first  # the same netlist, the same GUID
+    assert guid(export(cli, netlist, tmp_path / "c.fmu", "--param", "m=3")) != first
+    assert guid(export(cli, netlist, tmp_path / "d.fmu", "--input", "fin")) != first
+    changed = tmp_path / "mass_damper.net"
+    changed.write_text(netlist.read_text().replace("b=4", "b=5"))
+    assert guid(export(cli, changed, tmp_path / "e.fmu")) != first
