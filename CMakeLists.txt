@@ -84,30 +84,26 @@ if(GRAVELSIM_FMU AND NOT GRAVELSIM_PYTHON AND NOT GRAVELSIM_SANITIZE AND NOT GRA
 endif()
 
 # The library's objects, position-independent so that the FMU runtime (a
-# shared object) links the same objects as the executable. Where the runtime
-# is built fmt is header-only, so that nothing of fmt's is left for the
-# loader to find; that doubles the compile time of a file that formats, so
-# the builds without the runtime (sanitizers, fuzzing, the Python module)
-# link Debian's libfmt instead.
+# shared object) links the same objects as the executable. They see fmt's
+# headers only: the executable, the tests and the Python module link
+# Debian's libfmt (gravelsim_core), the runtime carries the one function of
+# it the objects call (src/fmi/runtime/fmt_out_of_line.cpp).
 add_library(gravelsim_objects OBJECT ${GRAVELSIM_SOURCES})
 set_target_properties(gravelsim_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(gravelsim_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   $<TARGET_PROPERTY:SUNDIALS::idas_shared,INTERFACE_INCLUDE_DIRECTORIES>
-  $<TARGET_PROPERTY:SUNDIALS::KLU,INTERFACE_INCLUDE_DIRECTORIES>)
+  $<TARGET_PROPERTY:SUNDIALS::KLU,INTERFACE_INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:fmt::fmt,INTERFACE_INCLUDE_DIRECTORIES>)
 # -fPIC alone would let GCC assume every global function may be interposed
 # at load time, and so not inline them: the executable's speed is kept.
 target_compile_options(gravelsim_objects PRIVATE -Wall -Wextra -Wpedantic
   $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
 target_compile_definitions(gravelsim_objects PUBLIC GRAVELSIM_VERSION="${PROJECT_VERSION}")
-if(GRAVELSIM_FMU_BUILT)
-  target_link_libraries(gravelsim_objects PUBLIC Eigen3::Eigen fmt::fmt-header-only)
-else()
-  target_link_libraries(gravelsim_objects PUBLIC Eigen3::Eigen fmt::fmt)
-endif()
+target_link_libraries(gravelsim_objects PUBLIC Eigen3::Eigen)
 # Linking the object library puts its objects into this archive (CMake links
 # an object library's objects into the targets that link it directly).
 add_library(gravelsim_core STATIC)
-target_link_libraries(gravelsim_core PUBLIC gravelsim_objects
+target_link_libraries(gravelsim_core PUBLIC gravelsim_objects fmt::fmt
   SUNDIALS::idas_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared)
@@ -136,6 +132,8 @@ if(GRAVELSIM_FMU_BUILT)
     add_library(gravelsim_fmi${version} MODULE ${GRAVELSIM_FMU_RUNTIME_COMMON}
                 ${CMAKE_CURRENT_SOURCE_DIR}/src/fmi/runtime/fmi${version}_functions.cpp)
     target_include_directories(gravelsim_fmi${version} PRIVATE ${GRAVELSIM_FMI_INCLUDE})
+    # Header-only fmt here: the runtime must not need libfmt at load time.
+    target_compile_definitions(gravelsim_fmi${version} PRIVATE FMT_HEADER_ONLY=1)
     target_compile_options(gravelsim_fmi${version} PRIVATE -Wall -Wextra -Wpedantic)
     set_target_properties(gravelsim_fmi${version} PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
     target_link_libraries(gravelsim_fmi${version} PRIVATE gravelsim_objects
