@@ -22,49 +22,47 @@ std::string escaped(const std::string& text) {
 
 std::string number(double v) { return fmt::format("{:.17g}", v); }
 
-std::string variable_xml(const api::FmuVariable& v, const api::CoSimulationInterface& interface) {
-    const std::string head = fmt::format("    <ScalarVariable name=\"{}\" valueReference=\"{}\"", escaped(v.name),
-                                         v.value_reference);
+// What FMI 2.0 and 3.0 both say of a variable; only the XML around it differs.
+struct VariableAttributes {
+    std::string attributes;  // causality, variability, initial, description
+    std::string start;       // empty where the variable has no start value
+};
+
+VariableAttributes attributes_of(const api::FmuVariable& v, const api::CoSimulationInterface& interface) {
     switch (v.kind) {
     case api::FmuVariableKind::parameter:
         // Fixed: a changed stiffness is a new elaboration, which only the start allows.
-        return head + fmt::format(" causality=\"parameter\" variability=\"fixed\" initial=\"exact\" "
-                                  "description=\"top-level .param\">\n      <Real start=\"{}\"/>\n    </ScalarVariable>\n",
-                                  number(interface.parameters[v.index].value));
+        return {"causality=\"parameter\" variability=\"fixed\" initial=\"exact\" description=\"top-level .param\"",
+                number(interface.parameters[v.index].value)};
     case api::FmuVariableKind::calculated_parameter:
-        return head + " causality=\"calculatedParameter\" variability=\"fixed\" initial=\"calculated\" "
-                      "description=\"top-level .param defined by an expression\">\n      <Real/>\n    </ScalarVariable>\n";
+        return {"causality=\"calculatedParameter\" variability=\"fixed\" initial=\"calculated\" "
+                "description=\"top-level .param defined by an expression\"",
+                {}};
     case api::FmuVariableKind::input:
-        return head + fmt::format(" causality=\"input\" variability=\"continuous\" description=\"the value of "
-                                  "independent source {}\">\n      <Real start=\"{}\"/>\n    </ScalarVariable>\n",
-                                  escaped(v.name), number(interface.inputs[v.index].start));
+        return {fmt::format("causality=\"input\" variability=\"continuous\" description=\"the value of independent "
+                            "source {}\"",
+                            escaped(v.name)),
+                number(interface.inputs[v.index].start)};
     case api::FmuVariableKind::output:
-        return head + " causality=\"output\" variability=\"continuous\" initial=\"calculated\" "
-                      "description=\".print tran column\">\n      <Real/>\n    </ScalarVariable>\n";
+        return {"causality=\"output\" variability=\"continuous\" initial=\"calculated\" description=\".print tran "
+                "column\"",
+                {}};
     }
     return {};
 }
 
+std::string variable_xml(const api::FmuVariable& v, const api::CoSimulationInterface& interface) {
+    const VariableAttributes a = attributes_of(v, interface);
+    const std::string real = a.start.empty() ? "<Real/>" : fmt::format("<Real start=\"{}\"/>", a.start);
+    return fmt::format("    <ScalarVariable name=\"{}\" valueReference=\"{}\" {}>\n      {}\n    </ScalarVariable>\n",
+                       escaped(v.name), v.value_reference, a.attributes, real);
+}
+
 std::string variable_fmi3_xml(const api::FmuVariable& v, const api::CoSimulationInterface& interface) {
-    const std::string head =
-        fmt::format("    <Float64 name=\"{}\" valueReference=\"{}\"", escaped(v.name), v.value_reference);
-    switch (v.kind) {
-    case api::FmuVariableKind::parameter:
-        return head + fmt::format(" causality=\"parameter\" variability=\"fixed\" initial=\"exact\" "
-                                  "description=\"top-level .param\" start=\"{}\"/>\n",
-                                  number(interface.parameters[v.index].value));
-    case api::FmuVariableKind::calculated_parameter:
-        return head + " causality=\"calculatedParameter\" variability=\"fixed\" initial=\"calculated\" "
-                      "description=\"top-level .param defined by an expression\"/>\n";
-    case api::FmuVariableKind::input:
-        return head + fmt::format(" causality=\"input\" variability=\"continuous\" description=\"the value of "
-                                  "independent source {}\" start=\"{}\"/>\n",
-                                  escaped(v.name), number(interface.inputs[v.index].start));
-    case api::FmuVariableKind::output:
-        return head + " causality=\"output\" variability=\"continuous\" initial=\"calculated\" "
-                      "description=\".print tran column\"/>\n";
-    }
-    return {};
+    const VariableAttributes a = attributes_of(v, interface);
+    const std::string start = a.start.empty() ? "" : fmt::format(" start=\"{}\"", a.start);
+    return fmt::format("    <Float64 name=\"{}\" valueReference=\"{}\" {}{}/>\n", escaped(v.name), v.value_reference,
+                       a.attributes, start);
 }
 
 }  // namespace
