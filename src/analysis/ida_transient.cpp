@@ -519,6 +519,7 @@ private:
             for (const auto& [u, factor] : d->sense->terms)
                 if (u != ground && factor != 0.0) tested[static_cast<std::size_t>(u)] = 1.0;
         }
+        for (std::size_t i = sys_.circuit().error_tested_unknowns; i < n0_; ++i) tested[i] = 0.0;
         tested_ = tested;
         std::copy(tested.begin(), tested.end(), id_.data().begin());
         check(IDASetId(ida_.get(), id_.get()), "IDASetId");

@@ -60,6 +60,12 @@ public:
     std::vector<Measurement> measurements;   // .meas tran, in order
     std::vector<Measurement> ac_measurements;  // .meas ac, in order
 
+    // Unknowns from this index on are solved with the others but left out
+    // of the integrator's error test: the sensitivities appended by
+    // SensitivityNetwork, whose steps the network's own accuracy sets
+    // (IDAS's errconS = false, its default).
+    std::size_t error_tested_unknowns = static_cast<std::size_t>(-1);
+
     static bool is_ground_name(std::string_view lower_name);
 
 private:

@@ -1,5 +1,6 @@
 #pragma once
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,9 @@ public:
     [[nodiscard]] virtual double value(const SolutionView& s, const SourceContext& ctx) const = 0;
     // The probe needs x'(t) (capacitor currents, accelerations).
     [[nodiscard]] virtual bool needs_rates() const { return false; }
+    // v(a) - v(b) of two unknowns, for probes that are exactly that (so
+    // their derivative is that of the unknowns); nullopt for the rest.
+    [[nodiscard]] virtual std::optional<std::pair<Unknown, Unknown>> voltage_terminals() const { return std::nullopt; }
 };
 using ProbePtr = std::unique_ptr<Probe>;
 
@@ -24,6 +28,7 @@ class VoltageProbe final : public Probe {
 public:
     VoltageProbe(Unknown a, Unknown b) : a_(a), b_(b) {}
     double value(const SolutionView& s, const SourceContext&) const override { return s.value(a_) - s.value(b_); }
+    std::optional<std::pair<Unknown, Unknown>> voltage_terminals() const override { return std::pair{a_, b_}; }
 
 private:
     Unknown a_, b_;

@@ -79,6 +79,11 @@ struct RunOptions {
     const StopRequest* stop = nullptr;  // honoured at every integrator step
 };
 
+struct SensitivityOptions;
+struct SensitivityResult;
+class LoadedNetlist;
+SensitivityResult sensitivities(const LoadedNetlist& netlist, const SensitivityOptions& options);
+
 class LoadedNetlist {
 public:
     // Parse and check; throw NetlistError with every diagnostic on bad input.
@@ -99,6 +104,7 @@ public:
 
 private:
     friend class CoSimulation;
+    friend SensitivityResult sensitivities(const LoadedNetlist& netlist, const SensitivityOptions& options);
     explicit LoadedNetlist(std::shared_ptr<const State> state) : state_(std::move(state)) {}
     static LoadedNetlist checked(std::string name, const std::vector<Override>& parameters,
                                  const std::function<netlist::Netlist(SourceManager&, Diagnostics&)>& parse);

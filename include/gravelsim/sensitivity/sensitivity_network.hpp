@@ -1,0 +1,109 @@
+#pragma once
+// Forward sensitivities of a linear network's transient and operating point
+// with respect to its parameters, as extra unknowns of the network itself.
+//
+// For F(z, z', t; p) = G(p) z + C(p) z' - b(t; p) = 0 the scaled
+// sensitivity s = pbar dz/dp obeys G s + C s' = pbar (db/dp - dG/dp z -
+// dC/dp z'): the same matrices driven by the base solution. Appending s for
+// each parameter to the network's unknowns gives one block lower-triangular
+// linear DAE that the ordinary analyses solve unchanged: its operating point
+// is the DC sensitivity, its consistent start the sensitivities' start, and
+// its index reduction, tolerances and error control cover s as they cover z.
+//
+// The derivatives of the stamps come from the elaborator itself: the
+// netlist elaborated at p + j h pbar (j = -2, -1, 1, 2) and combined by
+// Richardson's fourth-order central difference, per matrix entry and per
+// source term. The stamps are smooth functions of p (k, 1/R, k A sin(2 pi
+// v t / lambda)), so with h = 1e-5 the truncation error is below 1e-15 of
+// a stamp and the rounding about 1e-11: the equations are those of the
+// exact derivative to that precision; the integrator then solves them to
+// its tolerances.
+#include <array>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gravelsim/circuit/circuit.hpp"
+#include "gravelsim/circuit/measurement.hpp"
+
+namespace gravelsim {
+
+// The relative steps of the four elaborations and their combination.
+inline constexpr double sensitivity_step = 1e-5;
+inline constexpr std::array<int, 4> sensitivity_offsets{-2, -1, 1, 2};
+// pbar df/dp from f at p + offsets[j] * sensitivity_step * pbar.
+[[nodiscard]] inline double richardson(const std::array<double, 4>& f) {
+    return (8.0 * (f[2] - f[1]) - (f[3] - f[0])) / (12.0 * sensitivity_step);
+}
+
+// One parameter: its value, its scale pbar (|p|, or 1 for p = 0) and the
+// netlist elaborated at the four perturbed values.
+struct PerturbedFamily {
+    std::string parameter;
+    double value = 0;
+    double scale = 1;
+    std::array<std::unique_ptr<Circuit>, 4> circuits;
+};
+
+// Adds the sensitivity unknowns and equations of each family to `base`.
+// Throws SimulationError, naming the element or parameter, where the
+// network is one this method does not cover: nonlinear elements, delay
+// lines, an IC= that depends on the parameter, a parameter that changes
+// the network's structure.
+class SensitivityNetwork {
+public:
+    SensitivityNetwork(Circuit& base, std::vector<PerturbedFamily> families);
+    SensitivityNetwork(const SensitivityNetwork&) = delete;
+    SensitivityNetwork& operator=(const SensitivityNetwork&) = delete;
+
+    [[nodiscard]] std::size_t base_size() const { return n_; }
+    [[nodiscard]] std::size_t parameter_count() const { return families_.size(); }
+    [[nodiscard]] const PerturbedFamily& family(std::size_t k) const { return families_[k]; }
+    // The first unknown of parameter k's scaled sensitivities.
+    [[nodiscard]] std::size_t offset(std::size_t k) const { return n_ * (k + 1); }
+
+    // The solution of the network elaborated at p_k + offsets[j] h pbar_k,
+    // to first order: z + offsets[j] h s_k (and so for z' and the integrals).
+    // The view's storage is reused by the next call.
+    [[nodiscard]] SolutionView perturbed_view(const SolutionView& s, std::size_t k, std::size_t j) const;
+
+    // df/dp_k of a quantity that the perturbed circuit j computes from its
+    // perturbed view: value(circuit, view).
+    template <class Quantity>
+    [[nodiscard]] double derivative(const SolutionView& s, std::size_t k, Quantity&& value) const {
+        std::array<double, 4> f{};
+        for (std::size_t j = 0; j < 4; ++j) f[j] = value(*families_[k].circuits[j], perturbed_view(s, k, j));
+        return richardson(f) / families_[k].scale;
+    }
+
+private:
+    std::size_t n_;
+    std::size_t base_integrals_;
+    std::vector<PerturbedFamily> families_;
+    mutable std::vector<double> x_, xdot_, integrals_;
+};
+
+// The measurements of the base network and their derivatives, recorded
+// along the transient: each perturbed circuit's recorder sees its
+// perturbed view, so a measurement's derivative is that of its definition
+// (the located sample's for MAX, the inner product for RMS, the weighted
+// signals for AW), PARAM= formulas included.
+class SensitivityMeasurements {
+public:
+    SensitivityMeasurements(const Circuit& base, const SensitivityNetwork& network);
+    void row(const SolutionView& s, const SourceContext& ctx);
+    [[nodiscard]] bool needs_rates() const { return base_.needs_rates(); }
+    struct Results {
+        MeasurementRecorder::Outcomes values;
+        std::vector<std::vector<double>> gradients;  // [measurement][parameter], NaN where one failed
+    };
+    [[nodiscard]] Results results() const;
+
+private:
+    const SensitivityNetwork& network_;
+    MeasurementRecorder base_;
+    std::vector<std::array<std::unique_ptr<MeasurementRecorder>, 4>> perturbed_;
+};
+
+}  // namespace gravelsim

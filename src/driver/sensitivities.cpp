@@ -1,0 +1,202 @@
+#include "gravelsim/driver/sensitivities.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "gravelsim/analysis/operating_point.hpp"
+#include "gravelsim/analysis/simulation_error.hpp"
+#include "gravelsim/analysis/stop_request.hpp"
+#include "gravelsim/analysis/transient.hpp"
+#include "gravelsim/comfort/iso2631.hpp"
+#include "gravelsim/mna/mna_system.hpp"
+#include "gravelsim/sensitivity/sensitivity_network.hpp"
+#include "netlist_state.hpp"
+
+namespace gravelsim::api {
+namespace {
+
+std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return s;
+}
+
+void apply_run_options(const RunOptions& options, Circuit& circuit) {
+    if (options.tstop && circuit.analysis.tran) {
+        if (!(*options.tstop > circuit.analysis.tran->tstart))
+            throw std::invalid_argument(fmt::format("tstop must be after the .tran start ({:g} s), got {:g}",
+                                                    circuit.analysis.tran->tstart, *options.tstop));
+        circuit.analysis.tran->tstop = *options.tstop;
+    }
+    detail::apply_solver_options(options.solver_options, circuit.analysis.options);
+}
+
+const Circuit::ParameterValue& find_parameter(const Circuit& circuit, const std::string& name) {
+    for (const auto& p : circuit.parameters)
+        if (p.name == name) return p;
+    std::string known;
+    for (const auto& p : circuit.parameters) known += (known.empty() ? "" : ", ") + p.name;
+    throw std::invalid_argument(fmt::format("'{}' is not a top-level .param of the netlist{}", name,
+                                            known.empty() ? " (it has none)" : " (its parameters: " + known + ")"));
+}
+
+// The netlist elaborated at the four perturbed values of one parameter.
+PerturbedFamily perturbed_family(const LoadedNetlist::State& state, const RunOptions& run, const Circuit& base,
+                                 const std::string& name) {
+    const auto& p = find_parameter(base, name);
+    PerturbedFamily family;
+    family.parameter = name;
+    family.value = p.value;
+    family.scale = p.value != 0.0 ? std::abs(p.value) : 1.0;
+    for (std::size_t j = 0; j < 4; ++j) {
+        std::vector<Override> overrides = run.parameters;
+        const double value = p.value + sensitivity_offsets[j] * sensitivity_step * family.scale;
+        overrides.push_back({name, fmt::format("{:.17g}", value)});
+        detail::Elaborated e = detail::elaborate_with(state, overrides);
+        apply_run_options(run, *e.circuit);
+        family.circuits[j] = std::move(e.circuit);
+    }
+    return family;
+}
+
+// Rows of the transient: the measurements and, where asked, the .print
+// columns and their derivatives.
+class SensitivitySink final : public TransientSink {
+public:
+    SensitivitySink(const Circuit& base, std::size_t columns, const SensitivityNetwork& network,
+                    SensitivityMeasurements& measurements, std::vector<double>* table)
+        : base_(base), columns_(columns), network_(network), measurements_(measurements), table_(table) {}
+    void row(const SolutionView& s, const SourceContext& ctx) override {
+        measurements_.row(s, ctx);
+        if (table_ == nullptr) return;
+        table_->push_back(s.t);
+        for (std::size_t c = 0; c < columns_; ++c) table_->push_back(base_.outputs[c].probe->value(s, ctx));
+        for (std::size_t c = 0; c < columns_; ++c)
+            for (std::size_t k = 0; k < network_.parameter_count(); ++k)
+                table_->push_back(network_.derivative(s, k, [&](const Circuit& circuit, const SolutionView& view) {
+                    return circuit.outputs[c].probe->value(view, ctx);
+                }));
+    }
+    bool needs_rates() const override {
+        if (measurements_.needs_rates()) return true;
+        if (table_ == nullptr) return false;
+        for (std::size_t c = 0; c < columns_; ++c)
+            if (base_.outputs[c].probe->needs_rates()) return true;
+        return false;
+    }
+
+private:
+    const Circuit& base_;
+    std::size_t columns_;
+    const SensitivityNetwork& network_;
+    SensitivityMeasurements& measurements_;
+    std::vector<double>* table_;
+};
+
+Table operating_point_table(const MnaSystem& system, const SensitivityNetwork& network,
+                            std::vector<std::string>& warnings) {
+    const Circuit& circuit = system.circuit();
+    HeldOperatingPoint op = solve_held_operating_point(system, circuit.analysis.initial_conditions, 0.0);
+    for (auto& w : op.warnings) warnings.push_back(std::move(w));
+    Table t;
+    t.columns = {"quantity", "value"};
+    for (std::size_t k = 0; k < network.parameter_count(); ++k)
+        t.columns.push_back(fmt::format("d/d({})", network.family(k).parameter));
+    const SolutionView view{0.0, op.x, {}, {}};
+    const SourceContext ctx{0.0, nullptr, true};
+    auto add_row = [&](std::string label, double value, auto&& quantity) {
+        t.labels.push_back(std::move(label));
+        t.values.push_back(value);
+        for (std::size_t k = 0; k < network.parameter_count(); ++k) t.values.push_back(network.derivative(view, k, quantity));
+    };
+    for (std::size_t u = 0; u < network.base_size(); ++u) {
+        const auto unknown = static_cast<Unknown>(u);
+        if (!circuit.is_node(unknown)) continue;
+        add_row(circuit.unknown_name(unknown), op.x[u],
+                [&](const Circuit&, const SolutionView& v) { return v.x[u]; });
+    }
+    for (std::size_t e = 0; e < circuit.elements().size(); ++e) {
+        const Element& element = *circuit.elements()[e];
+        if (element.name().front() == '~') continue;  // the sensitivity equations themselves
+        auto i = element.current(view, ctx);
+        if (!i) continue;
+        add_row("i(" + element.name() + ")", *i, [&](const Circuit& c, const SolutionView& v) {
+            return c.elements()[e]->current(v, ctx).value_or(0.0);
+        });
+    }
+    return t;
+}
+
+}  // namespace
+
+SensitivityResult sensitivities(const LoadedNetlist& netlist, const SensitivityOptions& options) {
+    const LoadedNetlist::State& state = *netlist.state_;
+    if (options.wrt.empty()) throw std::invalid_argument("no parameter to differentiate with respect to (--wrt)");
+    detail::Elaborated base = detail::elaborate_with(state, options.run.parameters);
+    Circuit& circuit = *base.circuit;
+    apply_run_options(options.run, circuit);
+    SensitivityResult result;
+    for (const auto& d : base.diags.entries())
+        if (d.severity == Severity::warning) result.warnings.push_back(d.message);
+    if (!circuit.analysis.initial_conditions.empty())
+        throw SimulationError(
+            ".ic holds are not supported by the sensitivity analysis, for now (the held nodes' sensitivities "
+            "would need holds of their own)");
+    const bool waveforms = options.waveforms && circuit.analysis.tran.has_value();
+    if (waveforms && circuit.outputs.empty()) circuit.add_every_signal_output();
+    const std::size_t columns = circuit.outputs.size();
+
+    std::vector<PerturbedFamily> families;
+    for (const auto& name : options.wrt) {
+        const std::string key = lower(name);
+        if (std::find(result.parameters.begin(), result.parameters.end(), key) != result.parameters.end())
+            throw std::invalid_argument(fmt::format("parameter '{}' is named twice", key));
+        result.parameters.push_back(key);
+        families.push_back(perturbed_family(state, options.run, circuit, key));
+        result.values.push_back(families.back().value);
+    }
+    // Perturbed circuits list every signal when the base does (no .print tran).
+    if (waveforms)
+        for (auto& f : families)
+            for (auto& c : f.circuits)
+                if (c->outputs.size() != columns) c->add_every_signal_output();
+
+    throw_if_stopped(options.run.stop);
+    SensitivityNetwork network(circuit, std::move(families));
+    MnaSystem system(circuit);
+    if (circuit.analysis.op) result.op = operating_point_table(system, network, result.warnings);
+    if (circuit.analysis.tran) {
+        SensitivityMeasurements measurements(circuit, network);
+        std::vector<double> rows;
+        SensitivitySink sink(circuit, columns, network, measurements, waveforms ? &rows : nullptr);
+        TransientStats stats = run_transient(system, circuit.analysis, sink, options.run.stop);
+        result.steps = stats.steps;
+        for (auto& w : stats.warnings) result.warnings.push_back(std::move(w));
+        SensitivityMeasurements::Results measured;
+        try {
+            measured = measurements.results();
+        } catch (const comfort::SignalError& e) {
+            throw SimulationError(e.what());
+        }
+        for (auto& f : measured.values.failures) result.warnings.push_back(f + "; its result is nan (failed)");
+        for (std::size_t m = 0; m < measured.values.values.size(); ++m)
+            result.measurements.push_back({circuit.measurements[m].name, measured.values.values[m]});
+        result.gradients = std::move(measured.gradients);
+        if (waveforms) {
+            Table t;
+            t.columns.push_back("time");
+            for (std::size_t c = 0; c < columns; ++c) t.columns.push_back(circuit.outputs[c].header);
+            for (std::size_t c = 0; c < columns; ++c)
+                for (const auto& p : result.parameters)
+                    t.columns.push_back(fmt::format("d({})/d({})", circuit.outputs[c].header, p));
+            t.values = std::move(rows);
+            result.waveforms = std::move(t);
+        }
+    }
+    return result;
+}
+
+}  // namespace gravelsim::api

@@ -1,0 +1,247 @@
+#include "gravelsim/sensitivity/sensitivity_network.hpp"
+
+#include <cmath>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "gravelsim/analysis/simulation_error.hpp"
+
+namespace gravelsim {
+namespace {
+
+using Position = std::pair<Unknown, Unknown>;
+using Coupling = std::map<Position, std::array<double, 4>>;
+
+// The entries of each perturbed elaboration's G (or C), by position, so
+// that entries equal in all four cancel exactly.
+void collect(Coupling& into, std::size_t j, const std::vector<MatrixEntry>& entries) {
+    for (const auto& m : entries) into[{m.row, m.col}][j] += m.value;
+}
+
+// The equations of parameter k's scaled sensitivity s_k: the base network's
+// stamps on s_k's unknowns, the stamps' derivatives coupling them to z, and
+// the sources' derivatives on the right.
+class SensitivityBlock final : public Element {
+public:
+    SensitivityBlock(std::string name, const Circuit& base, std::size_t base_elements, std::size_t offset,
+                     const PerturbedFamily& family)
+        : Element(std::move(name), {}), offset_(static_cast<Unknown>(offset)) {
+        Stamper own;
+        for (std::size_t e = 0; e < base_elements; ++e) base.elements()[e]->stamp(own);
+        own_g_ = own.g_entries();
+        own_c_ = own.c_entries();
+        Coupling g, c;
+        for (std::size_t j = 0; j < 4; ++j) {
+            Stamper perturbed;
+            for (const auto& e : family.circuits[j]->elements()) {
+                e->stamp(perturbed);
+                if (e->has_sources()) sourcing_[j].push_back(e.get());
+            }
+            collect(g, j, perturbed.g_entries());
+            collect(c, j, perturbed.c_entries());
+        }
+        auto derivatives = [](const Coupling& from, std::vector<MatrixEntry>& to) {
+            for (const auto& [at, f] : from)
+                if (double d = richardson(f); d != 0.0) to.push_back({at.first, at.second, d});
+        };
+        derivatives(g, dg_);
+        derivatives(c, dc_);
+        size_ = base.unknown_count();
+        for (auto& b : scratch_) b.assign(size_, 0.0);
+    }
+
+    const char* kind() const override { return "sensitivity equations"; }
+    void stamp(Stamper& stamper) const override {
+        for (const auto& m : own_g_) stamper.add_g(m.row + offset_, m.col + offset_, m.value);
+        for (const auto& m : own_c_) stamper.add_c(m.row + offset_, m.col + offset_, m.value);
+        // Row of s_k, column of z: d(G z + C z')/dp scaled.
+        for (const auto& m : dg_) stamper.add_g(m.row + offset_, m.col, m.value);
+        for (const auto& m : dc_) stamper.add_c(m.row + offset_, m.col, m.value);
+    }
+    bool has_sources() const override {
+        for (const auto& s : sourcing_)
+            if (!s.empty()) return true;
+        return false;
+    }
+    void add_sources(const SourceContext& ctx, SourceVector& b) const override {
+        for (std::size_t j = 0; j < 4; ++j) {
+            std::fill(scratch_[j].begin(), scratch_[j].end(), 0.0);
+            SourceVector v(scratch_[j]);
+            for (const Element* e : sourcing_[j]) e->add_sources(ctx, v);
+        }
+        for (std::size_t r = 0; r < size_; ++r) {
+            const double d = richardson({scratch_[0][r], scratch_[1][r], scratch_[2][r], scratch_[3][r]});
+            if (d != 0.0) b.add(static_cast<Unknown>(r) + offset_, d);
+        }
+    }
+    void describe_topology(TopologyGraph&) const override {}
+    std::optional<double> current(const SolutionView&, const SourceContext&) const override { return std::nullopt; }
+    bool has_through_current() const override { return false; }
+    std::pair<Unknown, Unknown> terminals() const override { return {ground, ground}; }
+
+private:
+    Unknown offset_;
+    std::size_t size_ = 0;
+    std::vector<MatrixEntry> own_g_, own_c_, dg_, dc_;
+    std::array<std::vector<const Element*>, 4> sourcing_;
+    // Per-run scratch: one network is integrated by one thread.
+    mutable std::array<std::vector<double>, 4> scratch_;
+};
+
+// The running integral of an integrand's sensitivity (x(node)'s).
+class SensitivityIntegrand final : public Probe {
+public:
+    SensitivityIntegrand(const SensitivityNetwork& network, std::size_t k, std::size_t q)
+        : network_(network), k_(k), q_(q) {}
+    double value(const SolutionView& s, const SourceContext& ctx) const override {
+        const double scale = network_.family(k_).scale;
+        return scale * network_.derivative(s, k_, [&](const Circuit& c, const SolutionView& view) {
+            return c.integrands[q_]->value(view, ctx);
+        });
+    }
+    bool needs_rates() const override { return network_.family(k_).circuits[0]->integrands[q_]->needs_rates(); }
+
+private:
+    const SensitivityNetwork& network_;
+    std::size_t k_, q_;
+};
+
+std::string sensitivity_label(const std::string& unknown, const std::string& parameter) {
+    return fmt::format("d({})/d({})", unknown, parameter);
+}
+
+void require_same_structure(const Circuit& base, const PerturbedFamily& family) {
+    for (const auto& c : family.circuits) {
+        bool same = c->unknown_count() == base.unknown_count() && c->elements().size() == base.elements().size() &&
+                    c->integrands.size() == base.integrands.size() && c->outputs.size() == base.outputs.size() &&
+                    c->measurements.size() == base.measurements.size();
+        for (std::size_t u = 0; same && u < base.unknown_count(); ++u)
+            same = c->unknown_name(static_cast<Unknown>(u)) == base.unknown_name(static_cast<Unknown>(u));
+        for (std::size_t e = 0; same && e < base.elements().size(); ++e)
+            same = c->elements()[e]->name() == base.elements()[e]->name();
+        if (!same)
+            throw SimulationError(fmt::format(
+                "changing parameter '{}' changes the network's structure (its unknowns or elements), so it has no "
+                "derivative here",
+                family.parameter));
+    }
+}
+
+void require_supported(const Circuit& base) {
+    for (const auto& e : base.elements()) {
+        if (e->nonlinear() != nullptr)
+            throw SimulationError(fmt::format(
+                "{} '{}' is nonlinear: sensitivities are computed for linear networks only, for now", e->kind(),
+                e->name()));
+        if (e->delay_spec())
+            throw SimulationError(fmt::format(
+                "{} '{}' is a delay line: sensitivities of delayed networks are not computed, for now", e->kind(),
+                e->name()));
+    }
+}
+
+// Under UIC the IC= values start the states; the sensitivities start at 0,
+// which holds only where no IC= moves with the parameter.
+void require_fixed_initial_charges(const Circuit& base, const PerturbedFamily& family) {
+    if (!base.analysis.tran || !base.analysis.tran->uic) return;
+    const std::vector<double> zero(base.unknown_count(), 0.0);
+    auto charges = [&](const Circuit& c) {
+        std::vector<double> q(c.unknown_count(), 0.0);
+        for (const auto& e : c.elements()) e->add_initial_charge(zero, q);
+        return q;
+    };
+    const auto reference = charges(base);
+    for (const auto& c : family.circuits)
+        if (charges(*c) != reference)
+            throw SimulationError(fmt::format(
+                "an IC= depends on parameter '{}': sensitivities with UIC start from fixed initial conditions only",
+                family.parameter));
+}
+
+}  // namespace
+
+SensitivityNetwork::SensitivityNetwork(Circuit& base, std::vector<PerturbedFamily> families)
+    : n_(base.unknown_count()), base_integrals_(base.integrands.size()), families_(std::move(families)) {
+    require_supported(base);
+    for (const auto& family : families_) {
+        require_same_structure(base, family);
+        require_fixed_initial_charges(base, family);
+    }
+    const std::size_t base_elements = base.elements().size();
+    base.error_tested_unknowns = n_;
+    for (std::size_t k = 0; k < families_.size(); ++k) {
+        const std::string& p = families_[k].parameter;
+        for (std::size_t u = 0; u < n_; ++u) {
+            const std::string& label = base.unknown_name(static_cast<Unknown>(u));
+            // A node's sensitivity is a node (the voltage tolerance applies), a branch's a branch.
+            if (base.is_node(static_cast<Unknown>(u))) base.node(fmt::format("~d({})/d({})", label, p));
+            else base.add_branch(sensitivity_label(label, p));
+        }
+        base.add_element(std::make_unique<SensitivityBlock>(fmt::format("~sensitivity({})", p), base, base_elements,
+                                                            offset(k), families_[k]));
+        for (std::size_t q = 0; q < base_integrals_; ++q) {
+            // x(node)'s integrand v(node): its sensitivity is that of the node, s_k's unknown.
+            if (auto v = base.integrands[q]->voltage_terminals()) {
+                auto shifted = [&](Unknown u) { return u == ground ? ground : u + static_cast<Unknown>(offset(k)); };
+                base.integrands.push_back(std::make_unique<VoltageProbe>(shifted(v->first), shifted(v->second)));
+            } else {
+                base.integrands.push_back(std::make_unique<SensitivityIntegrand>(*this, k, q));
+            }
+        }
+    }
+    x_.resize(n_);
+    xdot_.resize(n_);
+    integrals_.resize(base_integrals_);
+}
+
+SolutionView SensitivityNetwork::perturbed_view(const SolutionView& s, std::size_t k, std::size_t j) const {
+    const double h = sensitivity_offsets[j] * sensitivity_step;
+    const std::size_t at = offset(k);
+    for (std::size_t u = 0; u < n_; ++u) x_[u] = s.x[u] + h * s.x[at + u];
+    SolutionView view{s.t, x_, {}, {}};
+    if (!s.xdot.empty()) {
+        for (std::size_t u = 0; u < n_; ++u) xdot_[u] = s.xdot[u] + h * s.xdot[at + u];
+        view.xdot = xdot_;
+    }
+    if (!s.integrals.empty()) {
+        const std::size_t first = base_integrals_ * (k + 1);
+        for (std::size_t q = 0; q < base_integrals_; ++q)
+            integrals_[q] = s.integral(q) + h * s.integral(first + q);
+        view.integrals = integrals_;
+    }
+    return view;
+}
+
+SensitivityMeasurements::SensitivityMeasurements(const Circuit& base, const SensitivityNetwork& network)
+    : network_(network), base_(base.measurements) {
+    for (std::size_t k = 0; k < network.parameter_count(); ++k) {
+        auto& recorders = perturbed_.emplace_back();
+        for (std::size_t j = 0; j < 4; ++j)
+            recorders[j] = std::make_unique<MeasurementRecorder>(network.family(k).circuits[j]->measurements);
+    }
+}
+
+void SensitivityMeasurements::row(const SolutionView& s, const SourceContext& ctx) {
+    base_.row(s, ctx);
+    for (std::size_t k = 0; k < perturbed_.size(); ++k)
+        for (std::size_t j = 0; j < 4; ++j) perturbed_[k][j]->row(network_.perturbed_view(s, k, j), ctx);
+}
+
+SensitivityMeasurements::Results SensitivityMeasurements::results() const {
+    Results r;
+    r.values = base_.outcomes();
+    std::vector<std::array<std::vector<double>, 4>> perturbed(perturbed_.size());
+    for (std::size_t k = 0; k < perturbed_.size(); ++k)
+        for (std::size_t j = 0; j < 4; ++j) perturbed[k][j] = perturbed_[k][j]->results();
+    r.gradients.assign(r.values.values.size(), std::vector<double>(perturbed_.size(), std::nan("")));
+    for (std::size_t m = 0; m < r.values.values.size(); ++m)
+        for (std::size_t k = 0; k < perturbed_.size(); ++k) {
+            const auto& p = perturbed[k];
+            r.gradients[m][k] =
+                richardson({p[0][m], p[1][m], p[2][m], p[3][m]}) / network_.family(k).scale;
+        }
+    return r;
+}
+
+}  // namespace gravelsim
