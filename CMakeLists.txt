@@ -36,6 +36,8 @@ find_package(CLI11 REQUIRED)
 # One library holds the whole pipeline; the executable is a thin command line over it.
 file(GLOB_RECURSE GRAVELSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER GRAVELSIM_SOURCES EXCLUDE REGEX "/src/cli/")
+# The optimiser links NLopt, which the FMU runtime (the same objects) must not need.
+list(FILTER GRAVELSIM_SOURCES EXCLUDE REGEX "/src/optimize/")
 # The sweep's MPI ranks: the real thing only with the option, else a stub that says so.
 if(GRAVELSIM_WITH_MPI)
   # Only MPI's C interface is used; skip the deprecated C++ bindings.
@@ -150,10 +152,17 @@ if(GRAVELSIM_FMU_BUILT)
 endif()
 
 
+# Design optimisation over the sensitivities (gravelsim optimize), with Debian's NLopt.
+find_package(NLopt REQUIRED)
+file(GLOB GRAVELSIM_OPTIMIZE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/optimize/*.cpp)
+add_library(gravelsim_optimize STATIC ${GRAVELSIM_OPTIMIZE_SOURCES})
+target_compile_options(gravelsim_optimize PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(gravelsim_optimize PUBLIC gravelsim_core NLopt::nlopt)
+
 file(GLOB_RECURSE GRAVELSIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(gravelsim ${GRAVELSIM_CLI_SOURCES})
 target_compile_options(gravelsim PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(gravelsim PRIVATE gravelsim_core CLI11::CLI11)
+target_link_libraries(gravelsim PRIVATE gravelsim_core gravelsim_optimize CLI11::CLI11)
 if(GRAVELSIM_FMU_BUILT)
   target_link_libraries(gravelsim PRIVATE gravelsim_fmu_export)
   add_dependencies(gravelsim gravelsim_fmi2 gravelsim_fmi3)

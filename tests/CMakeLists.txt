@@ -4,7 +4,7 @@ include(GoogleTest)
 # Shared test helpers (in-process simulation, the ngspice runner).
 file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(gravelsim_test_support STATIC ${support_sources})
-target_link_libraries(gravelsim_test_support PUBLIC gravelsim_core GTest::gtest)
+target_link_libraries(gravelsim_test_support PUBLIC gravelsim_core gravelsim_optimize GTest::gtest)
 target_include_directories(gravelsim_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Every test file under unit/, analytic/ and golden/ joins one test binary per folder.

@@ -7,6 +7,7 @@
 #include "gravelsim/driver/sweep.hpp"
 #include "comfort_command.hpp"
 #include "fmu_command.hpp"
+#include "optimize_command.hpp"
 #include "sens_command.hpp"
 #include "signal_watcher.hpp"
 
@@ -71,6 +72,8 @@ int main(int argc, char** argv) {
     CLI::App* fmu = add_fmu_command(app, fmu_exit);
     int sens_exit = exit_success;
     CLI::App* sens = add_sens_command(app, sens_exit);
+    int optimize_exit = exit_success;
+    CLI::App* optimize = add_optimize_command(app, optimize_exit);
 
     try {
         app.parse(argc, argv);
@@ -82,6 +85,7 @@ int main(int argc, char** argv) {
     if (comfort->parsed()) return comfort_exit;
     if (fmu->parsed()) return fmu_exit;
     if (sens->parsed()) return sens_exit;
+    if (optimize->parsed()) return optimize_exit;
     if (run->parsed()) {
         if (!output.empty()) run_request.output = output;
         if (!run_waveforms.empty()) run_request.waveform_directory = run_waveforms;

@@ -147,6 +147,14 @@ std::vector<std::string> LoadedNetlist::parameter_names() const {
     return names;
 }
 
+std::vector<std::pair<std::string, double>> LoadedNetlist::parameter_values(
+    const std::vector<Override>& parameters) const {
+    const Elaborated e = elaborate_with(*state_, parameters);
+    std::vector<std::pair<std::string, double>> values;
+    for (const auto& p : e.circuit->parameters) values.emplace_back(p.name, p.value);
+    return values;
+}
+
 RunResult LoadedNetlist::run(const RunOptions& options) const {
     Elaborated e = elaborate_with(*state_, options.parameters);
     Circuit& circuit = *e.circuit;

@@ -99,6 +99,9 @@ public:
     [[nodiscard]] const std::string& name() const;
     // The top-level .param names, in order.
     [[nodiscard]] std::vector<std::string> parameter_names() const;
+    // Their values (lower-case names) as elaborated with these overrides.
+    [[nodiscard]] std::vector<std::pair<std::string, double>> parameter_values(
+        const std::vector<Override>& parameters = {}) const;
 
     struct State;
 
