@@ -19,6 +19,37 @@ void collect(Coupling& into, std::size_t j, const std::vector<MatrixEntry>& entr
     for (const auto& m : entries) into[{m.row, m.col}][j] += m.value;
 }
 
+// Whether an element's source terms move with the parameter: compared with
+// the base element's at sixteen instants spread over the run (an offset
+// that no source period shares), at the operating point, in their first
+// time derivative, and in their breakpoints (which a delay or a PWL time
+// moves while the values between them may not show it). Most sources (a
+// road of 200 cosines among them) do not depend on a stiffness, and their
+// differences would cost four evaluations each per residual.
+bool sources_differ(const Element& base, const Element& perturbed, std::size_t size, double tstop) {
+    if (base.highest_frequency() != perturbed.highest_frequency()) return true;
+    std::vector<double> a, b;
+    base.add_breakpoints(0.0, tstop, a);
+    perturbed.add_breakpoints(0.0, tstop, b);
+    if (a != b) return true;
+    std::vector<double> va(size), vb(size);
+    auto differ = [&](const SourceContext& ctx) {
+        std::fill(va.begin(), va.end(), 0.0);
+        std::fill(vb.begin(), vb.end(), 0.0);
+        SourceVector sa(va), sb(vb);
+        base.add_sources(ctx, sa);
+        perturbed.add_sources(ctx, sb);
+        return va != vb;
+    };
+    if (differ(SourceContext{0.0, nullptr, true})) return true;
+    for (int i = 0; i < 16; ++i) {
+        const double t = tstop * (i + 0.3183098861837907) / 16.0;
+        for (int order = 0; order <= 1; ++order)
+            if (differ(SourceContext{t, nullptr, false, order})) return true;
+    }
+    return false;
+}
+
 // The equations of parameter k's scaled sensitivity s_k: the base network's
 // stamps on s_k's unknowns, the stamps' derivatives coupling them to z, and
 // the sources' derivatives on the right.
@@ -32,11 +63,21 @@ public:
         own_g_ = own.g_entries();
         own_c_ = own.c_entries();
         Coupling g, c;
+        const double tstop = base.analysis.tran ? base.analysis.tran->tstop : 1.0;
+        std::vector<bool> moving(base_elements, false);
+        for (std::size_t j = 0; j < 4; ++j) {
+            const auto& elements = family.circuits[j]->elements();
+            for (std::size_t e = 0; e < base_elements; ++e)
+                if (elements[e]->has_sources() &&
+                    sources_differ(*base.elements()[e], *elements[e], base.unknown_count(), tstop))
+                    moving[e] = true;
+        }
         for (std::size_t j = 0; j < 4; ++j) {
             Stamper perturbed;
-            for (const auto& e : family.circuits[j]->elements()) {
-                e->stamp(perturbed);
-                if (e->has_sources()) sourcing_[j].push_back(e.get());
+            const auto& elements = family.circuits[j]->elements();
+            for (std::size_t e = 0; e < elements.size(); ++e) {
+                elements[e]->stamp(perturbed);
+                if (moving[e]) sourcing_[j].push_back(elements[e].get());
             }
             collect(g, j, perturbed.g_entries());
             collect(c, j, perturbed.c_entries());
