@@ -19,6 +19,10 @@
 namespace gravelsim::api {
 namespace {
 
+// The largest network with its sensitivities that a dense LU solves faster
+// than KLU (measured on the study's half car: 4 unknowns and 1 to 4 parameters).
+constexpr std::size_t dense_sensitivity_limit = 16;
+
 std::string lower(std::string s) {
     std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return s;
@@ -74,11 +78,17 @@ public:
         if (table_ == nullptr) return;
         table_->push_back(s.t);
         for (std::size_t c = 0; c < columns_; ++c) table_->push_back(base_.outputs[c].probe->value(s, ctx));
+        const std::size_t p = network_.parameter_count();
+        derivatives_.resize(columns_ * p);
+        for (std::size_t k = 0; k < p; ++k) {
+            network_.derivatives(s, k, std::span<double>(derivatives_).subspan(k * columns_, columns_),
+                                 [&](const Circuit& circuit, const SolutionView& view, std::span<double> f) {
+                                     for (std::size_t c = 0; c < columns_; ++c)
+                                         f[c] = circuit.outputs[c].probe->value(view, ctx);
+                                 });
+        }
         for (std::size_t c = 0; c < columns_; ++c)
-            for (std::size_t k = 0; k < network_.parameter_count(); ++k)
-                table_->push_back(network_.derivative(s, k, [&](const Circuit& circuit, const SolutionView& view) {
-                    return circuit.outputs[c].probe->value(view, ctx);
-                }));
+            for (std::size_t k = 0; k < p; ++k) table_->push_back(derivatives_[k * columns_ + c]);
     }
     bool needs_rates() const override {
         if (measurements_.needs_rates()) return true;
@@ -94,6 +104,7 @@ private:
     const SensitivityNetwork& network_;
     SensitivityMeasurements& measurements_;
     std::vector<double>* table_;
+    std::vector<double> derivatives_;
 };
 
 Table operating_point_table(const MnaSystem& system, const SensitivityNetwork& network,
@@ -166,6 +177,13 @@ SensitivityResult sensitivities(const LoadedNetlist& netlist, const SensitivityO
 
     throw_if_stopped(options.run.stop);
     SensitivityNetwork network(circuit, std::move(families));
+    // The sensitivity equations make the system (1 + P) times larger but
+    // block lower-triangular: KLU's block triangular form factors it block
+    // by block, where a dense LU of the whole costs (1 + P)^3 times the
+    // network's (the half car with wheels: 2.0x instead of 6.7x a plain run
+    // for three parameters).
+    if (circuit.analysis.options.solver == SolverChoice::automatic && circuit.unknown_count() > dense_sensitivity_limit)
+        circuit.analysis.options.solver = SolverChoice::klu;
     MnaSystem system(circuit);
     if (circuit.analysis.op) result.op = operating_point_table(system, network, result.warnings);
     if (circuit.analysis.tran) {

@@ -77,11 +77,25 @@ public:
         return richardson(f) / families_[k].scale;
     }
 
+    // The same for several quantities at once (each perturbed view built
+    // once): values(circuit, view, f) writes the quantities into f, and
+    // out[i] receives d(quantity i)/dp_k.
+    template <class Quantities>
+    void derivatives(const SolutionView& s, std::size_t k, std::span<double> out, Quantities&& values) const {
+        const std::size_t count = out.size();
+        scratch_.resize(4 * count);
+        for (std::size_t j = 0; j < 4; ++j)
+            values(*families_[k].circuits[j], perturbed_view(s, k, j), std::span<double>(scratch_).subspan(j * count, count));
+        for (std::size_t i = 0; i < count; ++i)
+            out[i] = richardson({scratch_[i], scratch_[count + i], scratch_[2 * count + i], scratch_[3 * count + i]}) /
+                     families_[k].scale;
+    }
+
 private:
     std::size_t n_;
     std::size_t base_integrals_;
     std::vector<PerturbedFamily> families_;
-    mutable std::vector<double> x_, xdot_, integrals_;
+    mutable std::vector<double> x_, xdot_, integrals_, scratch_;
 };
 
 // The measurements of the base network and their derivatives, recorded
