@@ -72,7 +72,8 @@ int run_sens(const SensOptions& o) {
                        "(--waveforms FILE gives the .print columns' derivatives)\n",
                        stderr);
         if (o.stats) std::fprintf(stderr, "gravelsim: %ld integrator steps\n", r.steps);
-        write_measurements(r, o.output);
+        // A netlist with only .op has no measurement table unless one is asked for.
+        if (!r.measurements.empty() || !r.op || !o.output.empty()) write_measurements(r, o.output);
         if (r.waveforms) write_table(*r.waveforms, o.waveforms);
         if (r.op) write_table(*r.op, o.op_output.empty() ? std::string("-") : o.op_output);
         return exit_success;
