@@ -17,7 +17,7 @@ namespace gravelsim {
 namespace {
 
 struct SensOptions {
-    std::string netlist, output, waveforms, op_output;
+    std::string netlist, output, waveforms, op_output, ac_output;
     std::vector<std::string> wrt, parameters;
     bool stats = false;
 };
@@ -67,7 +67,7 @@ int run_sens(const SensOptions& o) {
         options.waveforms = !o.waveforms.empty();
         const api::SensitivityResult r = api::sensitivities(netlist, options);
         for (const auto& w : r.warnings) std::fprintf(stderr, "gravelsim: warning: %s\n", w.c_str());
-        if (r.measurements.empty() && !r.op && !options.waveforms)
+        if (r.measurements.empty() && !r.op && !options.waveforms && o.ac_output.empty())
             std::fputs("gravelsim: warning: the netlist has no .meas tran and no .op: nothing to differentiate "
                        "(--waveforms FILE gives the .print columns' derivatives)\n",
                        stderr);
@@ -76,6 +76,7 @@ int run_sens(const SensOptions& o) {
         if (!r.measurements.empty() || !r.op || !o.output.empty()) write_measurements(r, o.output);
         if (r.waveforms) write_table(*r.waveforms, o.waveforms);
         if (r.op) write_table(*r.op, o.op_output.empty() ? std::string("-") : o.op_output);
+        if (r.ac && !o.ac_output.empty()) write_table(*r.ac, o.ac_output);
         return exit_success;
     } catch (const api::NetlistError& e) {
         std::fputs(e.what(), stderr);
@@ -114,6 +115,8 @@ CLI::App* add_sens_command(CLI::App& app, int& exit_code) {
                         "CSV of the .print tran columns and their derivatives d(COLUMN)/d(NAME) on the output grid");
     command->add_option("--op-output", options->op_output,
                         "CSV of the .op quantities and their derivatives (default: standard output)");
+    command->add_option("--ac-output", options->ac_output,
+                        "CSV of the .print ac columns and their derivatives d(COLUMN)/d(NAME) at each frequency");
     command->add_flag("--stats", options->stats, "Print the integrator's step count");
     command->callback([options, &exit_code] { exit_code = run_sens(*options); });
     return command;

@@ -162,17 +162,20 @@ void write_measurements(const Circuit& circuit, const std::vector<double>& tran_
     write(circuit.ac_measurements, ac_results);
 }
 
+void add_default_ac_outputs(Circuit& circuit) {
+    if (!circuit.ac_outputs.empty()) return;
+    for (std::size_t u = 0; u < circuit.unknown_count(); ++u) {
+        auto unknown = static_cast<Unknown>(u);
+        if (!circuit.is_node(unknown)) continue;
+        circuit.ac_outputs.push_back({"vm(" + node_name(circuit, unknown) + ")",
+                                      make_node_ac_probe(AcQuantity::voltage, AcPart::magnitude, unknown, ground)});
+    }
+}
+
 std::vector<double> write_ac(const MnaSystem& system, TableWriter& writer, const RunReport& report) {
     // Circuit is owned by the caller; default probes are added here only for the table.
     auto& circuit = const_cast<Circuit&>(system.circuit());
-    if (circuit.ac_outputs.empty()) {
-        for (std::size_t u = 0; u < circuit.unknown_count(); ++u) {
-            auto unknown = static_cast<Unknown>(u);
-            if (!circuit.is_node(unknown)) continue;
-            circuit.ac_outputs.push_back({"vm(" + node_name(circuit, unknown) + ")",
-                                          make_node_ac_probe(AcQuantity::voltage, AcPart::magnitude, unknown, ground)});
-        }
-    }
+    add_default_ac_outputs(circuit);
     const AcSpec& spec = *circuit.analysis.ac;
     std::vector<std::string> header{"frequency"};
     if (spec.wavelength) header.push_back("speed");

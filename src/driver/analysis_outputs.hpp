@@ -32,6 +32,8 @@ std::vector<double> write_transient(Circuit& circuit, const MnaSystem& system, T
 // then the .meas ac ones, and writes them as rows of `writer` when given.
 void write_measurements(const Circuit& circuit, const std::vector<double>& tran_results,
                         const std::vector<double>& ac_results, TableWriter* writer, const RunReport& report);
+// Without .print ac, the magnitude of every node voltage: vm(node) columns.
+void add_default_ac_outputs(Circuit& circuit);
 // Returns the .meas ac results, in the order of Circuit::ac_measurements.
 std::vector<double> write_ac(const MnaSystem& system, TableWriter& writer, const RunReport& report);
 void write_modes(const MnaSystem& system, TableWriter& writer, const RunReport& report);

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "gravelsim/analysis/ac.hpp"
 #include "gravelsim/analysis/operating_point.hpp"
 #include "gravelsim/analysis/simulation_error.hpp"
 #include "gravelsim/analysis/stop_request.hpp"
@@ -14,6 +15,7 @@
 #include "gravelsim/comfort/iso2631.hpp"
 #include "gravelsim/mna/mna_system.hpp"
 #include "gravelsim/sensitivity/sensitivity_network.hpp"
+#include "analysis_outputs.hpp"
 #include "netlist_state.hpp"
 
 namespace gravelsim::api {
@@ -107,6 +109,65 @@ private:
     std::vector<double> derivatives_;
 };
 
+// The AC sweep's rows (the .print ac columns and their derivatives) and
+// its .meas ac results with theirs.
+class AcSensitivitySink final : public AcSink {
+public:
+    AcSensitivitySink(const Circuit& base, const SensitivityNetwork& network)
+        : base_(base), network_(network), measurements_(base.ac_measurements) {
+        for (std::size_t k = 0; k < network.parameter_count(); ++k) {
+            auto& recorders = perturbed_.emplace_back();
+            for (std::size_t j = 0; j < 4; ++j)
+                recorders[j] = std::make_unique<AcMeasurementRecorder>(network.family(k).circuits[j]->ac_measurements);
+        }
+    }
+    void row(double f, std::span<const std::complex<double>> x) override {
+        measurements_.row(f, x);
+        const double omega = 2.0 * 3.14159265358979323846 * f;
+        const std::size_t columns = base_.ac_outputs.size(), p = network_.parameter_count();
+        table_.push_back(f);
+        if (base_.analysis.ac->wavelength) table_.push_back(f * *base_.analysis.ac->wavelength);
+        for (const auto& column : base_.ac_outputs) table_.push_back(column.probe->value(omega, x));
+        std::vector<double> d(columns * p);
+        for (std::size_t k = 0; k < p; ++k) {
+            std::array<std::vector<double>, 4> f_j;
+            for (std::size_t j = 0; j < 4; ++j) {
+                const auto xj = network_.perturbed_phasors(x, k, j);
+                perturbed_[k][j]->row(f, xj);
+                const Circuit& circuit = *network_.family(k).circuits[j];
+                for (std::size_t c = 0; c < columns; ++c) f_j[j].push_back(circuit.ac_outputs[c].probe->value(omega, xj));
+            }
+            for (std::size_t c = 0; c < columns; ++c)
+                d[c * p + k] = richardson({f_j[0][c], f_j[1][c], f_j[2][c], f_j[3][c]}) / network_.family(k).scale;
+        }
+        table_.insert(table_.end(), d.begin(), d.end());
+    }
+    std::vector<double> take_rows() { return std::move(table_); }
+    // The .meas ac values and, per measurement, the derivatives.
+    MeasurementRecorder::Outcomes outcomes(std::vector<std::vector<double>>& gradients) const {
+        auto values = measurements_.outcomes();
+        std::vector<std::array<std::vector<double>, 4>> perturbed(perturbed_.size());
+        for (std::size_t k = 0; k < perturbed_.size(); ++k)
+            for (std::size_t j = 0; j < 4; ++j) perturbed[k][j] = perturbed_[k][j]->outcomes().values;
+        for (std::size_t m = 0; m < values.values.size(); ++m) {
+            std::vector<double> g;
+            for (std::size_t k = 0; k < perturbed_.size(); ++k) {
+                const auto& p = perturbed[k];
+                g.push_back(richardson({p[0][m], p[1][m], p[2][m], p[3][m]}) / network_.family(k).scale);
+            }
+            gradients.push_back(std::move(g));
+        }
+        return values;
+    }
+
+private:
+    const Circuit& base_;
+    const SensitivityNetwork& network_;
+    AcMeasurementRecorder measurements_;
+    std::vector<std::array<std::unique_ptr<AcMeasurementRecorder>, 4>> perturbed_;
+    std::vector<double> table_;
+};
+
 Table operating_point_table(const MnaSystem& system, const SensitivityNetwork& network,
                             std::vector<std::string>& warnings) {
     const Circuit& circuit = system.circuit();
@@ -157,6 +218,7 @@ SensitivityResult sensitivities(const LoadedNetlist& netlist, const SensitivityO
             ".ic holds are not supported by the sensitivity analysis, for now (the held nodes' sensitivities "
             "would need holds of their own)");
     const bool waveforms = options.waveforms && circuit.analysis.tran.has_value();
+    if (circuit.analysis.ac) add_default_ac_outputs(circuit);
     if (waveforms && circuit.outputs.empty()) circuit.add_every_signal_output();
     const std::size_t columns = circuit.outputs.size();
 
@@ -169,11 +231,12 @@ SensitivityResult sensitivities(const LoadedNetlist& netlist, const SensitivityO
         families.push_back(perturbed_family(state, options.run, circuit, key));
         result.values.push_back(families.back().value);
     }
-    // Perturbed circuits list every signal when the base does (no .print tran).
-    if (waveforms)
-        for (auto& f : families)
-            for (auto& c : f.circuits)
-                if (c->outputs.size() != columns) c->add_every_signal_output();
+    // Perturbed circuits list every signal when the base does (no .print tran), and so for .print ac.
+    for (auto& f : families)
+        for (auto& c : f.circuits) {
+            if (waveforms && c->outputs.size() != columns) c->add_every_signal_output();
+            if (c->analysis.ac) add_default_ac_outputs(*c);
+        }
 
     throw_if_stopped(options.run.stop);
     SensitivityNetwork network(circuit, std::move(families));
@@ -213,6 +276,25 @@ SensitivityResult sensitivities(const LoadedNetlist& netlist, const SensitivityO
             t.values = std::move(rows);
             result.waveforms = std::move(t);
         }
+    }
+    if (circuit.analysis.ac) {
+        AcSensitivitySink sink(circuit, network);
+        run_ac(system, *circuit.analysis.ac, sink);
+        std::vector<std::vector<double>> gradients;
+        const auto outcomes = sink.outcomes(gradients);
+        for (const auto& f : outcomes.failures) result.warnings.push_back(f + "; its result is nan (failed)");
+        for (std::size_t m = 0; m < outcomes.values.size(); ++m) {
+            result.measurements.push_back({circuit.ac_measurements[m].name, outcomes.values[m]});
+            result.gradients.push_back(std::move(gradients[m]));
+        }
+        Table t;
+        t.columns.push_back("frequency");
+        if (circuit.analysis.ac->wavelength) t.columns.push_back("speed");
+        for (const auto& column : circuit.ac_outputs) t.columns.push_back(column.header);
+        for (const auto& column : circuit.ac_outputs)
+            for (const auto& p : result.parameters) t.columns.push_back(fmt::format("d({})/d({})", column.header, p));
+        t.values = sink.take_rows();
+        result.ac = std::move(t);
     }
     return result;
 }

@@ -1,6 +1,8 @@
 #include "gravelsim/sensitivity/sensitivity_network.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <map>
 
 #include <fmt/format.h>
@@ -50,6 +52,63 @@ bool sources_differ(const Element& base, const Element& perturbed, std::size_t s
     return false;
 }
 
+// The small-signal part of the sensitivity equations: the elements' own
+// frequency-domain entries (a resistor's ac= value) on s_k's rows and
+// columns, their derivatives coupling s_k to z, and the derivatives of the
+// AC source phasors.
+class AcSensitivityTerms final : public FrequencyTerms {
+public:
+    AcSensitivityTerms(std::vector<const FrequencyTerms*> own, std::array<std::vector<const FrequencyTerms*>, 4> perturbed,
+                       Unknown offset, std::size_t size)
+        : own_(std::move(own)), perturbed_(std::move(perturbed)), offset_(offset), size_(size) {}
+
+    void ac_entries(double omega, std::vector<Entry>& out) const override {
+        entries(out, [omega](const FrequencyTerms& t, std::vector<Entry>& to) { t.ac_entries(omega, to); });
+    }
+    void small_signal_entries(std::vector<Entry>& out) const override {
+        entries(out, [](const FrequencyTerms& t, std::vector<Entry>& to) { t.small_signal_entries(to); });
+    }
+    void add_ac_sources(double omega, std::span<Complex> b) const override {
+        std::array<std::vector<Complex>, 4> phasors;
+        for (std::size_t j = 0; j < 4; ++j) {
+            phasors[j].assign(size_, Complex{});
+            for (const FrequencyTerms* t : perturbed_[j]) t->add_ac_sources(omega, phasors[j]);
+        }
+        for (std::size_t r = 0; r < size_; ++r) {
+            const Complex d = richardson_complex({phasors[0][r], phasors[1][r], phasors[2][r], phasors[3][r]});
+            if (d != Complex{}) b[r + static_cast<std::size_t>(offset_)] += d;
+        }
+    }
+
+private:
+    static Complex richardson_complex(const std::array<Complex, 4>& f) {
+        return {richardson({f[0].real(), f[1].real(), f[2].real(), f[3].real()}),
+                richardson({f[0].imag(), f[1].imag(), f[2].imag(), f[3].imag()})};
+    }
+    template <class Collect>
+    void entries(std::vector<Entry>& out, Collect&& collect) const {
+        std::vector<Entry> own;
+        for (const FrequencyTerms* t : own_) collect(*t, own);
+        for (const auto& e : own)
+            out.push_back({shifted(e.row), shifted(e.col), e.value});
+        std::map<Position, std::array<Complex, 4>> coupling;
+        for (std::size_t j = 0; j < 4; ++j) {
+            std::vector<Entry> perturbed;
+            for (const FrequencyTerms* t : perturbed_[j]) collect(*t, perturbed);
+            for (const auto& e : perturbed) coupling[{e.row, e.col}][j] += e.value;
+        }
+        for (const auto& [at, f] : coupling)
+            if (const Complex d = richardson_complex(f); d != Complex{} && at.first != ground && at.second != ground)
+                out.push_back({at.first + offset_, at.second, d});
+    }
+    [[nodiscard]] Unknown shifted(Unknown u) const { return u == ground ? ground : u + offset_; }
+
+    std::vector<const FrequencyTerms*> own_;
+    std::array<std::vector<const FrequencyTerms*>, 4> perturbed_;
+    Unknown offset_;
+    std::size_t size_;
+};
+
 // The equations of parameter k's scaled sensitivity s_k: the base network's
 // stamps on s_k's unknowns, the stamps' derivatives coupling them to z, and
 // the sources' derivatives on the right.
@@ -89,6 +148,17 @@ public:
         derivatives(g, dg_);
         derivatives(c, dc_);
         size_ = base.unknown_count();
+        std::vector<const FrequencyTerms*> own_terms;
+        std::array<std::vector<const FrequencyTerms*>, 4> perturbed_terms;
+        for (std::size_t e = 0; e < base_elements; ++e)
+            if (const FrequencyTerms* t = base.elements()[e]->frequency_terms()) own_terms.push_back(t);
+        for (std::size_t j = 0; j < 4; ++j)
+            for (const auto& e : family.circuits[j]->elements())
+                if (const FrequencyTerms* t = e->frequency_terms()) perturbed_terms[j].push_back(t);
+        if (!own_terms.empty() || std::any_of(perturbed_terms.begin(), perturbed_terms.end(),
+                                              [](const auto& t) { return !t.empty(); }))
+            ac_terms_ =
+                std::make_unique<AcSensitivityTerms>(std::move(own_terms), std::move(perturbed_terms), offset_, size_);
         for (auto& b : scratch_) b.assign(size_, 0.0);
     }
 
@@ -116,6 +186,7 @@ public:
             if (d != 0.0) b.add(static_cast<Unknown>(r) + offset_, d);
         }
     }
+    const FrequencyTerms* frequency_terms() const override { return ac_terms_.get(); }
     void describe_topology(TopologyGraph&) const override {}
     std::optional<double> current(const SolutionView&, const SourceContext&) const override { return std::nullopt; }
     bool has_through_current() const override { return false; }
@@ -126,6 +197,7 @@ private:
     std::size_t size_ = 0;
     std::vector<MatrixEntry> own_g_, own_c_, dg_, dc_;
     std::array<std::vector<const Element*>, 4> sourcing_;
+    std::unique_ptr<AcSensitivityTerms> ac_terms_;
     // Per-run scratch: one network is integrated by one thread.
     mutable std::array<std::vector<double>, 4> scratch_;
 };
@@ -252,6 +324,15 @@ SolutionView SensitivityNetwork::perturbed_view(const SolutionView& s, std::size
         view.integrals = integrals_;
     }
     return view;
+}
+
+std::span<const std::complex<double>> SensitivityNetwork::perturbed_phasors(std::span<const std::complex<double>> x,
+                                                                           std::size_t k, std::size_t j) const {
+    const double h = sensitivity_offsets[j] * sensitivity_step;
+    const std::size_t at = offset(k);
+    phasors_.resize(n_);
+    for (std::size_t u = 0; u < n_; ++u) phasors_[u] = x[u] + h * x[at + u];
+    return phasors_;
 }
 
 SensitivityMeasurements::SensitivityMeasurements(const Circuit& base, const SensitivityNetwork& network)

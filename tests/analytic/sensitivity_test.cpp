@@ -6,6 +6,7 @@
 #include <cmath>
 #include <algorithm>
 #include <functional>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -152,6 +153,39 @@ R2 out 0 {r2}
     EXPECT_NEAR(v[1], -vs * r2 / ((r1 + r2) * (r1 + r2)), 1e-9 * 4e-4);
     EXPECT_NEAR(v[2], vs * r1 / ((r1 + r2) * (r1 + r2)), 1e-9 * 4e-4);
     EXPECT_NEAR(v[3], r2 / (r1 + r2), 1e-9);
+}
+
+// |H| = 1 / sqrt(1 + (w R C)^2) and arg H = -atan(w R C) of a lowpass.
+TEST(Sensitivities, LowpassMagnitudeAndPhase_AreTheClosedFormsDerivatives) {
+    const auto netlist = LoadedNetlist::from_text(R"(RC lowpass
+.param r=1k c=100n
+V1 in 0 AC 1
+R1 in out {r}
+C1 out 0 {c}
+.ac dec 5 10 100k
+.print ac vm(out) vp(out)
+.meas ac vm1k FIND vm(out) AT=1k
+.end
+)",
+                                                  "lp.cir");
+    SensitivityOptions options;
+    options.wrt = {"r", "c"};
+    const SensitivityResult r = sensitivities(netlist, options);
+    ASSERT_TRUE(r.ac);
+    const auto f = column(*r.ac, "frequency");
+    const double R = 1e3, C = 1e-7;
+    auto dm_dr = [&](double f) {
+        const double w = 2 * std::numbers::pi * f, x = w * R * C;
+        return -w * w * R * C * C / std::pow(1 + x * x, 1.5);
+    };
+    auto dp_dc = [&](double f) {
+        const double w = 2 * std::numbers::pi * f, x = w * R * C;
+        return -w * R / (1 + x * x);
+    };
+    EXPECT_LT(worst_relative(f, column(*r.ac, "d(vm(out))/d(r)"), dm_dr), 1e-9);
+    EXPECT_LT(worst_relative(f, column(*r.ac, "d(vp(out))/d(c)"), dp_dc), 1e-9);
+    ASSERT_EQ(r.measurements.size(), 1u);
+    EXPECT_NEAR(r.gradients[0][0], dm_dr(1e3), 1e-9 * std::abs(dm_dr(1e3)));
 }
 
 // The .meas results (RMS, ISO 2631 AW, MAX of |x|, RMS of an expression)

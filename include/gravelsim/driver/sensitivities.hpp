@@ -19,13 +19,16 @@ struct SensitivityOptions {
 struct SensitivityResult {
     std::vector<std::string> parameters;  // as asked, lower-case
     std::vector<double> values;           // their values in this run
-    std::vector<Measured> measurements;   // .meas tran, in order (NaN where one failed)
+    std::vector<Measured> measurements;   // .meas tran, then .meas ac, in order (NaN where one failed)
     std::vector<std::vector<double>> gradients;  // [measurement][parameter]
     // time, each .print tran column, then d(column)/d(parameter) for each
     // column and parameter in that order.
     std::optional<Table> waveforms;
     // The .op quantities (labels) with columns value, d/d(parameter)...
     std::optional<Table> op;
+    // frequency, [speed,] each .print ac column, then d(column)/d(parameter)
+    // for each column and parameter: magnitudes, phases, dB as printed.
+    std::optional<Table> ac;
     std::vector<std::string> warnings;
     long steps = 0;  // integrator steps of the transient
 };

@@ -19,6 +19,7 @@
 // exact derivative to that precision; the integrator then solves them to
 // its tolerances.
 #include <array>
+#include <complex>
 #include <memory>
 #include <span>
 #include <string>
@@ -68,6 +69,10 @@ public:
     // The view's storage is reused by the next call.
     [[nodiscard]] SolutionView perturbed_view(const SolutionView& s, std::size_t k, std::size_t j) const;
 
+    // The same for the phasors of an AC solution.
+    [[nodiscard]] std::span<const std::complex<double>> perturbed_phasors(std::span<const std::complex<double>> x,
+                                                                        std::size_t k, std::size_t j) const;
+
     // df/dp_k of a quantity that the perturbed circuit j computes from its
     // perturbed view: value(circuit, view).
     template <class Quantity>
@@ -96,6 +101,7 @@ private:
     std::size_t base_integrals_;
     std::vector<PerturbedFamily> families_;
     mutable std::vector<double> x_, xdot_, integrals_, scratch_;
+    mutable std::vector<std::complex<double>> phasors_;
 };
 
 // The measurements of the base network and their derivatives, recorded
