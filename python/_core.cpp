@@ -21,6 +21,7 @@
 #include "gravelsim/analysis/stop_request.hpp"
 #include "gravelsim/comfort/iso2631.hpp"
 #include "gravelsim/driver/loaded_netlist.hpp"
+#include "gravelsim/driver/sensitivities.hpp"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -67,6 +68,21 @@ nb::dict to_python(RunResult&& r) {
     nb::list meas;
     for (const auto& m : r.measurements) meas.append(nb::make_tuple(m.name, m.value));
     out["meas"] = meas;
+    out["warnings"] = r.warnings;
+    return out;
+}
+
+nb::dict to_python(gravelsim::api::SensitivityResult&& r) {
+    nb::dict out;
+    out["parameters"] = r.parameters;
+    out["values"] = r.values;
+    nb::list meas;
+    for (std::size_t m = 0; m < r.measurements.size(); ++m)
+        meas.append(nb::make_tuple(r.measurements[m].name, r.measurements[m].value, r.gradients[m]));
+    out["meas"] = meas;
+    out["waveforms"] = optional_table(r.waveforms);
+    out["op"] = optional_table(r.op);
+    out["ac"] = optional_table(r.ac);
     out["warnings"] = r.warnings;
     return out;
 }
@@ -237,7 +253,25 @@ NB_MODULE(_core, m) {
                 return to_python(run_releasing_gil(n, options, std::move(progress)));
             },
             "params"_a, "tstop"_a = nb::none(), "options"_a = std::vector<std::pair<std::string, double>>{},
-            "progress"_a = nb::none());
+            "progress"_a = nb::none())
+        .def(
+            "sensitivities",
+            [](const LoadedNetlist& n, const std::vector<std::string>& wrt,
+               const std::vector<std::pair<std::string, std::string>>& params,
+               const std::vector<std::pair<std::string, double>>& solver_options, bool waveforms) {
+                gravelsim::api::SensitivityOptions options;
+                options.wrt = wrt;
+                options.run.parameters = overrides_of(params);
+                options.run.solver_options = solver_options;
+                options.waveforms = waveforms;
+                gravelsim::api::SensitivityResult result;
+                {
+                    nb::gil_scoped_release unlocked;
+                    result = gravelsim::api::sensitivities(n, options);
+                }
+                return to_python(std::move(result));
+            },
+            "wrt"_a, "params"_a, "options"_a, "waveforms"_a);
 
     m.def(
         "load",

@@ -3,6 +3,7 @@
 
   tools/plot.py CSV [--columns zc,theta] [--title T] [--xlabel X] [-o fig.png]
                     [--from T0] [--to T1] [--single] [--electrical] [--unit COL=UNIT]
+                    [--x COLUMN] [--markers]
       Plots the chosen columns (default: all) against the first column
       (time, for `gravelsim run`). Columns that share a unit share a panel;
       the axes carry units for the probes gravelsim prints (x() m, v() m/s,
@@ -206,6 +207,8 @@ def plot_csv(argv):
     p.add_argument("--electrical", action="store_true", help="probes in electrical units (V, A) instead of m/s, N")
     p.add_argument("--unit", action="append", default=[], metavar="COL=UNIT", help="unit of a column the header does not tell")
     p.add_argument("--dpi", type=int, default=130)
+    p.add_argument("--x", help="the column on the x axis (default: the first); a Pareto front: --x tyre_f_rms")
+    p.add_argument("--markers", action="store_true", help="mark each row (a table of points, not a waveform)")
     args = p.parse_args(argv)
 
     overrides = {}
@@ -216,13 +219,18 @@ def plot_csv(argv):
         overrides[col] = unit
 
     headers, columns = read_csv(args.csv)
+    xi = pick(headers, [args.x], args.csv)[0] if args.x else 0
     if args.columns:
         idx = pick(headers, [c.strip() for c in args.columns.split(",") if c.strip()], args.csv)
     else:
-        idx = list(range(1, len(headers)))
+        idx = [j for j in range(len(headers)) if j != xi and j != 0]
     if not idx:
-        sys.exit(f"{args.csv}: nothing to plot besides '{headers[0]}'")
-    x, series = window(columns[0], [columns[j] for j in idx], args.t0, args.t1)
+        sys.exit(f"{args.csv}: nothing to plot besides '{headers[xi]}'")
+    if xi != 0:  # points along a front: ordered by their x
+        order = sorted(range(len(columns[xi])), key=lambda r: columns[xi][r])
+        columns = [[c[r] for r in order] for c in columns]
+    x, series = window(columns[xi], [columns[j] for j in idx], args.t0, args.t1)
+    style = {"lw": 0.8, "marker": "o", "ms": 4} if args.markers else {"lw": 0.8}
     names = [headers[j] for j in idx]
     units = [unit_of(n, args.electrical, overrides) for n in names]
 
@@ -244,12 +252,12 @@ def plot_csv(argv):
         if unit is None:
             for k in members:
                 u = units[k]
-                ax.plot(x, series[k], lw=0.8, label=f"{label(names[k])} ({u})" if u else label(names[k]))
+                ax.plot(x, series[k], **style, label=f"{label(names[k])} ({u})" if u else label(names[k]))
             ax.set_ylabel("value (SI)")
         else:
             factor, shown = prefix_for(max(max_abs(series[k]) for k in members), unit)
             for k in members:
-                ax.plot(x, [v * factor for v in series[k]], lw=0.8, label=label(names[k]))
+                ax.plot(x, [v * factor for v in series[k]], **style, label=label(names[k]))
             what = QUANTITY.get(unit, "")
             if len(members) == 1:
                 text = label(names[members[0]]) + (f", {what}" if what else "")
@@ -259,8 +267,8 @@ def plot_csv(argv):
         if len(members) > 1:
             ax.legend(loc="upper right", fontsize="small")
         style_axis(ax)
-    xunit = unit_of(headers[0], args.electrical, overrides)
-    axes[-1, 0].set_xlabel(args.xlabel or (f"{headers[0]} ({xunit})" if xunit else headers[0]))
+    xunit = unit_of(headers[xi], args.electrical, overrides)
+    axes[-1, 0].set_xlabel(args.xlabel or (f"{headers[xi]} ({xunit})" if xunit else headers[xi]))
     axes[-1, 0].set_xlim(x[0], x[-1])
     fig.suptitle(args.title or os.path.basename(args.csv))
     fig.tight_layout()

@@ -13,7 +13,7 @@ the same rows, bit for bit, as `gravelsim run` writes to CSV.
 from __future__ import annotations
 
 from ._core import Diagnostic, NetlistError, SimulationError, __version__
-from ._results import AcResult, Comfort, OperatingPoint, Result
+from ._results import AcResult, Comfort, OperatingPoint, Result, Sensitivities
 from ._netlist import GravelsimWarning, Netlist, comfort, load, loads, run, sweep
 
 __all__ = [
@@ -25,6 +25,7 @@ __all__ = [
     "NetlistError",
     "OperatingPoint",
     "Result",
+    "Sensitivities",
     "SimulationError",
     "__version__",
     "comfort",

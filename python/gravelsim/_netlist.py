@@ -11,7 +11,7 @@ from typing import Callable, Iterable, Mapping, Optional, Sequence, Union
 import numpy as np
 
 from . import _core
-from ._results import Comfort, Result
+from ._results import Comfort, Result, Sensitivities
 
 Params = Optional[Mapping[str, Union[float, int, str]]]
 
@@ -75,6 +75,19 @@ class Netlist:
         opts = [(str(k), float(v)) for k, v in (options or {}).items()]
         raw = self._core.run(_pairs(params), tstop, opts, progress)
         result = Result(raw)
+        _warn(result.warnings)
+        return result
+
+    def sensitivities(self, wrt: Union[str, Sequence[str]], params: Params = None, *, waveforms: bool = False,
+                      options: Optional[Mapping[str, float]] = None) -> Sensitivities:
+        """Exact derivatives of the .meas results (and .op, .ac tables) with
+        respect to the top-level .param values named in `wrt`, as `gravelsim
+        sens` computes them; `waveforms=True` adds every .print tran column's
+        derivative on the output grid. Linear networks only (SimulationError
+        names the element otherwise)."""
+        names = [wrt] if isinstance(wrt, str) else [str(n) for n in wrt]
+        opts = [(str(k), float(v)) for k, v in (options or {}).items()]
+        result = Sensitivities(self._core.sensitivities(names, _pairs(params), opts, waveforms))
         _warn(result.warnings)
         return result
 

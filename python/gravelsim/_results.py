@@ -99,6 +99,45 @@ class Result(_Table):
         return f"<gravelsim.Result {', '.join(parts) or 'empty'}>"
 
 
+class Sensitivities:
+    """Derivatives of one run's results with respect to .param values.
+
+    .parameters: the values differentiated at, by name; .meas: the .meas
+    results; .gradient[meas][param]: d(meas)/d(param); .waveforms: the
+    .print tran columns and their derivatives d(col)/d(param) (when asked
+    for); .op and .ac: the operating point's and the AC sweep's tables with
+    their derivative columns (when the netlist has those analyses).
+    """
+
+    def __init__(self, raw: dict):
+        self.parameters: Dict[str, float] = dict(zip(raw["parameters"], raw["values"]))
+        self.meas: Dict[str, float] = {name: value for name, value, _ in raw["meas"]}
+        self.gradient: Dict[str, Dict[str, float]] = {
+            name: dict(zip(raw["parameters"], grads)) for name, _, grads in raw["meas"]}
+        self.warnings: List[str] = list(raw["warnings"])
+        self.waveforms: Optional[_Table] = _Table(raw["waveforms"]) if raw["waveforms"] is not None else None
+        self.ac: Optional[AcResult] = AcResult(raw["ac"]) if raw["ac"] is not None else None
+        self.op: Optional[Dict[str, Dict[str, float]]] = None
+        if raw["op"] is not None:
+            columns = raw["op"]["columns"][1:]
+            self.op = {label: dict(zip(columns, row.tolist()))
+                       for label, row in zip(raw["op"]["labels"], raw["op"]["values"])}
+
+    def to_pandas(self):
+        """One row per measurement: its value, then d/d(param) for each parameter."""
+        import pandas as pd
+
+        rows = {name: {"value": value, **{f"d/d({p})": d for p, d in self.gradient[name].items()}}
+                for name, value in self.meas.items()}
+        frame = pd.DataFrame.from_dict(rows, orient="index")
+        frame.index.name = "measurement"
+        return frame
+
+    def __repr__(self) -> str:
+        return (f"<gravelsim.Sensitivities of {len(self.meas)} measurements with respect to "
+                f"{', '.join(self.parameters)}>")
+
+
 @dataclass(frozen=True)
 class Comfort:
     """ISO 2631-1 evaluation of one acceleration signal, as `gravelsim comfort` gives it."""

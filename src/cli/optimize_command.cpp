@@ -68,7 +68,7 @@ void print_progress(const api::OptimizeEvaluation& e, const api::OptimizeOptions
     for (std::size_t i = 0; i < e.parameters.size(); ++i)
         point += fmt::format(" {}={:.6g}", o.vary[i].name, e.parameters[i]);
     std::fprintf(stderr, "gravelsim: optimize: %3d  %s=%.8g  violation %.3g  step %.3g %s\n", e.index,
-                 o.minimize.c_str(), e.objective, e.violation, e.step, point.c_str());
+                 e.objective_name.c_str(), e.objective, e.violation, e.step, point.c_str());
 }
 
 // iteration, each varied parameter, each .meas: one row per evaluation, the

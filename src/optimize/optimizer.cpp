@@ -148,6 +148,7 @@ private:
     void record(const std::vector<double>& theta) {
         OptimizeEvaluation e;
         e.index = static_cast<int>(evaluations_.size()) + 1;
+        e.objective_name = options_.minimize;
         e.parameters = theta;
         e.measurements = last_->measurements;
         e.objective = last_->measurements[objective_].value;
@@ -286,6 +287,15 @@ std::vector<ParetoPoint> pareto_front(const LoadedNetlist& netlist, const Optimi
         const double bound = high - (high - low) * i / (points - 1);
         o.limits.back().bound = bound;
         ParetoPoint p{bound, optimize(netlist, o)};
+        // The front need not be convex: where the path from the previous
+        // point stalls, the point is tried again from second's own optimum,
+        // which meets every level.
+        if (!p.result.converged) {
+            OptimizeOptions again = o;
+            again.start = b.best.parameters;
+            OptimizeResult retry = optimize(netlist, again);
+            if (retry.converged || retry.best.violation < p.result.best.violation) p.result = std::move(retry);
+        }
         o.start = p.result.best.parameters;
         front.push_back(std::move(p));
     }

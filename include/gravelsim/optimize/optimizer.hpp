@@ -32,6 +32,7 @@ enum class OptimizeMethod { slsqp, mma };
 // objective and the largest constraint violation (0 when feasible).
 struct OptimizeEvaluation {
     int index = 0;  // 1-based
+    std::string objective_name;  // the measurement minimised
     std::vector<double> parameters;
     std::vector<Measured> measurements;
     double objective = 0;
