@@ -18,6 +18,10 @@ double ExpressionProbe::value(const SolutionView& s, const SourceContext& ctx) c
     return program_.evaluate(values);
 }
 
+bool ExpressionProbe::may_jump() const {
+    return program_.may_jump() || std::any_of(inputs_.begin(), inputs_.end(), [](const ProbePtr& p) { return p->may_jump(); });
+}
+
 bool ExpressionProbe::needs_rates() const {
     return std::any_of(inputs_.begin(), inputs_.end(), [](const ProbePtr& p) { return p->needs_rates(); });
 }

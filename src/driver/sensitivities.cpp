@@ -89,8 +89,10 @@ public:
                                          f[c] = circuit.outputs[c].probe->value(view, ctx);
                                  });
         }
+        // A column that can jump (contact(), a comparison) has no derivative to give.
         for (std::size_t c = 0; c < columns_; ++c)
-            for (std::size_t k = 0; k < p; ++k) table_->push_back(derivatives_[k * columns_ + c]);
+            for (std::size_t k = 0; k < p; ++k)
+                table_->push_back(base_.outputs[c].probe->may_jump() ? std::nan("") : derivatives_[k * columns_ + c]);
     }
     bool needs_rates() const override {
         if (measurements_.needs_rates()) return true;
@@ -267,6 +269,11 @@ SensitivityResult sensitivities(const LoadedNetlist& netlist, const SensitivityO
             result.measurements.push_back({circuit.measurements[m].name, measured.values.values[m]});
         result.gradients = std::move(measured.gradients);
         if (waveforms) {
+            for (std::size_t c = 0; c < columns; ++c)
+                if (circuit.outputs[c].probe->may_jump())
+                    result.warnings.push_back(fmt::format(
+                        "column {} can jump (contact(), a comparison): its derivative columns are nan",
+                        circuit.outputs[c].header));
             Table t;
             t.columns.push_back("time");
             for (std::size_t c = 0; c < columns; ++c) t.columns.push_back(circuit.outputs[c].header);

@@ -265,6 +265,7 @@ private:
     // as roots: the transient stops on each and restarts there, so that no
     // step integrates across one and the result does not depend on the grid.
     std::size_t root_count() const override { return switching_count_; }
+    bool may_jump_at_roots() const override { return program_.may_jump(); }
     void roots(const LoadPoint& at, std::span<double> g) const override {
         constexpr std::size_t kInline = 16;
         std::array<double, kInline> inline_values;

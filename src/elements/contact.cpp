@@ -142,6 +142,8 @@ private:
 
     // Touch-down and lift-off, and where the damping force meets the clip.
     std::size_t root_count() const override { return law_.b > 0.0 ? 3 : 1; }
+    // A damped contact's force jumps to b * rate at touch-down; an undamped one only bends.
+    bool may_jump_at_roots() const override { return law_.b > 0.0; }
     void roots(const LoadPoint& at, std::span<double> g) const override {
         const double delta = value(at.x, delta_);
         g[0] = delta;

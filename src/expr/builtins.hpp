@@ -24,6 +24,9 @@ struct Builtin {
     // for a one-argument function). The transient locates their roots.
     std::size_t switching_count = 0;
     void (*switching)(double a, double b, double* g) = nullptr;
+    // The function jumps at its switching points (u, sgn, floor), rather
+    // than only bending there (abs, min, uramp).
+    bool jumps = false;
     [[nodiscard]] int arity() const { return unary != nullptr ? 1 : 2; }
 };
 

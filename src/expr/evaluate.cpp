@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 
 #include "gravelsim/expr/expr.hpp"
+
+#include "builtins.hpp"
 #include "interpreter.hpp"
 
 namespace gravelsim::expr {
@@ -96,6 +98,22 @@ double Program::evaluate(std::span<const double> probe_values) const {
 }
 
 std::size_t Program::switching_count() const { return detail::switching_count(ops_); }
+
+bool Program::may_jump() const {
+    using Code = Op::Code;
+    for (const Op& op : ops_) {
+        switch (op.code) {
+            case Code::lt: case Code::le: case Code::gt: case Code::ge: case Code::eq: case Code::ne:
+            case Code::and_: case Code::or_: case Code::not_: case Code::select:
+                return true;
+            case Code::call1: case Code::call2:
+                if (detail::builtins()[op.index].jumps) return true;
+                break;
+            default: break;
+        }
+    }
+    return false;
+}
 
 void Program::evaluate_batch(std::span<const double> probe_columns, std::size_t count, std::span<double> stack,
                              std::span<double> out) const {

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "gravelsim/analysis/simulation_error.hpp"
+#include "sensitivity_load.hpp"
 
 namespace gravelsim {
 namespace {
@@ -155,6 +156,16 @@ public:
         for (std::size_t j = 0; j < 4; ++j)
             for (const auto& e : family.circuits[j]->elements())
                 if (const FrequencyTerms* t = e->frequency_terms()) perturbed_terms[j].push_back(t);
+        std::vector<const NonlinearLoad*> loads;
+        std::array<std::vector<const NonlinearLoad*>, 4> perturbed_loads;
+        for (std::size_t e = 0; e < base_elements; ++e) {
+            const NonlinearLoad* load = base.elements()[e]->nonlinear();
+            if (load == nullptr) continue;
+            loads.push_back(load);
+            for (std::size_t j = 0; j < 4; ++j) perturbed_loads[j].push_back(family.circuits[j]->elements()[e]->nonlinear());
+        }
+        if (!loads.empty())
+            load_ = std::make_unique<SensitivityLoad>(std::move(loads), std::move(perturbed_loads), offset_, size_);
         if (!own_terms.empty() || std::any_of(perturbed_terms.begin(), perturbed_terms.end(),
                                               [](const auto& t) { return !t.empty(); }))
             ac_terms_ =
@@ -187,6 +198,7 @@ public:
         }
     }
     const FrequencyTerms* frequency_terms() const override { return ac_terms_.get(); }
+    const NonlinearLoad* nonlinear() const override { return load_.get(); }
     void describe_topology(TopologyGraph&) const override {}
     std::optional<double> current(const SolutionView&, const SourceContext&) const override { return std::nullopt; }
     bool has_through_current() const override { return false; }
@@ -198,6 +210,7 @@ private:
     std::vector<MatrixEntry> own_g_, own_c_, dg_, dc_;
     std::array<std::vector<const Element*>, 4> sourcing_;
     std::unique_ptr<AcSensitivityTerms> ac_terms_;
+    std::unique_ptr<SensitivityLoad> load_;
     // Per-run scratch: one network is integrated by one thread.
     mutable std::array<std::vector<double>, 4> scratch_;
 };
@@ -243,10 +256,19 @@ void require_same_structure(const Circuit& base, const PerturbedFamily& family) 
 
 void require_supported(const Circuit& base) {
     for (const auto& e : base.elements()) {
-        if (e->nonlinear() != nullptr)
-            throw SimulationError(fmt::format(
-                "{} '{}' is nonlinear: sensitivities are computed for linear networks only, for now", e->kind(),
-                e->name()));
+        if (const NonlinearLoad* load = e->nonlinear()) {
+            std::vector<std::pair<Unknown, Unknown>> charges;
+            load->charge_pattern(charges);
+            if (!charges.empty())
+                throw SimulationError(fmt::format(
+                    "{} '{}' has nonlinear charges: sensitivities through them are not computed, for now", e->kind(),
+                    e->name()));
+            if (load->may_jump_at_roots())
+                throw SimulationError(fmt::format(
+                    "{} '{}' may jump where its law switches (a damped contact, a switch, a comparison or ?: in a "
+                    "law): the sensitivities would jump there too, which is not computed, for now",
+                    e->kind(), e->name()));
+        }
         if (e->delay_spec())
             throw SimulationError(fmt::format(
                 "{} '{}' is a delay line: sensitivities of delayed networks are not computed, for now", e->kind(),
@@ -277,6 +299,13 @@ void require_fixed_initial_charges(const Circuit& base, const PerturbedFamily& f
 SensitivityNetwork::SensitivityNetwork(Circuit& base, std::vector<PerturbedFamily> families)
     : n_(base.unknown_count()), base_integrals_(base.integrands.size()), families_(std::move(families)) {
     require_supported(base);
+    // airtime(): the integral of a 0/1 contact state moves only with the
+    // instants it switches, which its integrand's derivative (0) does not see.
+    for (const auto& q : base.integrands)
+        if (q->may_jump())
+            throw SimulationError(
+                "an integral of a quantity that jumps (airtime(), or x() of an expression with a comparison) has "
+                "no sensitivity computed here: its derivative lives in the instants it switches, for now");
     for (const auto& family : families_) {
         require_same_structure(base, family);
         require_fixed_initial_charges(base, family);
@@ -337,6 +366,15 @@ std::span<const std::complex<double>> SensitivityNetwork::perturbed_phasors(std:
 
 SensitivityMeasurements::SensitivityMeasurements(const Circuit& base, const SensitivityNetwork& network)
     : network_(network), base_(base.measurements) {
+    for (const auto& m : base.measurements) {
+        bool jumps = m.signal && m.signal->may_jump();
+        for (const auto& p : m.more_signals) jumps = jumps || (p && p->may_jump());
+        if (jumps)
+            throw SimulationError(fmt::format(
+                "{}: .meas {} reads a quantity that jumps (contact(), a comparison or ?: in an expression): its "
+                "derivative is not computed, for now",
+                m.where, m.name));
+    }
     for (std::size_t k = 0; k < network.parameter_count(); ++k) {
         auto& recorders = perturbed_.emplace_back();
         for (std::size_t j = 0; j < 4; ++j)

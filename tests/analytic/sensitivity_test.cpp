@@ -1,9 +1,11 @@
 // Sensitivities against truth: closed forms differentiated (an RC's charge
 // with respect to R, C and the source; a mass-spring-damper's step response
-// with respect to k, b and m; a divider's operating point), and the .meas
-// results of a controlled quarter car against central differences of
+// with respect to k, b and m; a divider's operating point; a lowpass's
+// magnitude and phase), and the .meas results of a controlled quarter car,
+// a diode clipper and a quadratic damper against central differences of
 // tight runs.
 #include <cmath>
+#include <cstdio>
 #include <algorithm>
 #include <functional>
 #include <numbers>
@@ -188,24 +190,25 @@ C1 out 0 {c}
     EXPECT_NEAR(r.gradients[0][0], dm_dr(1e3), 1e-9 * std::abs(dm_dr(1e3)));
 }
 
-// The .meas results (RMS, ISO 2631 AW, MAX of |x|, RMS of an expression)
-// of a quarter car with a skyhook gain, against Richardson differences of
-// tight runs of the same netlist.
-TEST(Sensitivities, QuarterCarMeasurements_MatchDifferencesOfTightRuns) {
-    const auto netlist = LoadedNetlist::from_file(GRAVELSIM_TEST_DATA_DIR "/sens/quarter_car_skyhook.net");
+// Every .meas derivative of a netlist against Richardson differences of
+// tight runs of the same netlist (steps of `step` relative).
+void expect_match_tight_differences(const std::string& path, const std::vector<std::string>& wrt,
+                                    const std::vector<std::pair<std::string, double>>& tight, double step,
+                                    double tolerance) {
+    const auto netlist = LoadedNetlist::from_file(path);
     SensitivityOptions options;
-    options.wrt = {"ks", "g"};
+    options.wrt = wrt;
     const SensitivityResult r = sensitivities(netlist, options);
-    ASSERT_EQ(r.measurements.size(), 4u);
-    const std::vector<std::pair<std::string, double>> tight{
-        {"reltol", 1e-9}, {"vntol", 1e-12}, {"abstol", 1e-15}};
+    ASSERT_FALSE(r.measurements.empty());
     for (std::size_t k = 0; k < r.parameters.size(); ++k) {
-        const double p = r.values[k], h = 1e-3 * p;
+        const double p = r.values[k], h = step * p;
         std::vector<std::vector<double>> at;  // [offset][measurement]
         for (double offset : {-2.0, -1.0, 1.0, 2.0}) {
             RunOptions run;
             run.solver_options = tight;
-            run.parameters = {{r.parameters[k], std::to_string(p + offset * h)}};
+            char value[32];
+            std::snprintf(value, sizeof value, "%.17g", p + offset * h);
+            run.parameters = {{r.parameters[k], value}};
             const RunResult result = netlist.run(run);
             std::vector<double> values;
             for (const auto& m : result.measurements) values.push_back(m.value);
@@ -213,19 +216,67 @@ TEST(Sensitivities, QuarterCarMeasurements_MatchDifferencesOfTightRuns) {
         }
         for (std::size_t m = 0; m < r.measurements.size(); ++m) {
             const double fd = (8.0 * (at[2][m] - at[1][m]) - (at[3][m] - at[0][m])) / (12.0 * h);
-            EXPECT_NEAR(r.gradients[m][k], fd, 1e-4 * std::abs(fd)) << r.measurements[m].name << " by "
-                                                                   << r.parameters[k];
+            EXPECT_NEAR(r.gradients[m][k], fd, tolerance * std::abs(fd))
+                << r.measurements[m].name << " by " << r.parameters[k];
         }
     }
 }
 
-TEST(Sensitivities, NonlinearNetwork_IsRefusedByName) {
+// RMS, ISO 2631 AW, MAX of |x|, RMS of an expression of a quarter car
+// with a skyhook gain, by the spring and the controller gain.
+TEST(Sensitivities, QuarterCarMeasurements_MatchDifferencesOfTightRuns) {
+    expect_match_tight_differences(GRAVELSIM_TEST_DATA_DIR "/sens/quarter_car_skyhook.net", {"ks", "g"},
+                                   {{"reltol", 1e-9}, {"vntol", 1e-12}, {"abstol", 1e-15}}, 1e-3, 1e-4);
+}
+
+// Nonlinear: an exponential diode (RMS, MIN, the charge it passes) by R, C
+// and the amplitude; a quadratic damper (a B source with abs) by c and k.
+TEST(Sensitivities, DiodeClipper_MatchesDifferencesOfTightRuns) {
+    expect_match_tight_differences(GRAVELSIM_TEST_DATA_DIR "/sens/diode_clipper.cir", {"r", "c", "amp"},
+                                   {{"reltol", 1e-9}, {"vntol", 1e-12}, {"abstol", 1e-15}}, 1e-3, 1e-4);
+}
+
+TEST(Sensitivities, QuadraticDamper_MatchesDifferencesOfTightRuns) {
+    expect_match_tight_differences(GRAVELSIM_TEST_DATA_DIR "/sens/quadratic_damper.net", {"c", "k", "f0"},
+                                   {{"reltol", 1e-8}}, 1e-3, 1e-4);
+}
+
+TEST(Sensitivities, SwitchThatJumps_IsRefusedByName) {
+    const auto netlist = LoadedNetlist::from_text(R"(switch
+.param r=1k
+V1 in 0 SIN(0 1 1k)
+S1 in out in 0 sw
+.model sw SW VT=0.5 VH=0.1 RON=1 ROFF=1MEG
+R1 out 0 {r}
+.tran 10u 2m
+.meas tran vmax MAX v(out)
+.end
+)",
+                                                  "s.cir");
+    SensitivityOptions options;
+    options.wrt = {"r"};
+    try {
+        (void)sensitivities(netlist, options);
+        FAIL() << "a switch's network was differentiated";
+    } catch (const SimulationError& e) {
+        EXPECT_NE(std::string(e.what()).find("'s1' may jump"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Sensitivities, AirtimeMeasurement_IsRefused) {
+    const auto netlist = LoadedNetlist::from_file(GRAVELSIM_SOURCE_DIR "/netlists/quarter_car_liftoff.net");
+    SensitivityOptions options;
+    options.wrt = {"ks"};
+    EXPECT_THROW((void)sensitivities(netlist, options), SimulationError);
+}
+
+TEST(Sensitivities, DiodeWithCharges_IsRefusedByName) {
     const auto netlist = LoadedNetlist::from_text(R"(diode
 .param r=1k
 V1 in 0 SIN(0 1 1k)
 R1 in out {r}
 D1 out 0 dmod
-.model dmod D
+.model dmod D CJO=1p TT=1n
 .tran 10u 2m
 .meas tran vmax MAX v(out)
 .end
@@ -235,9 +286,9 @@ D1 out 0 dmod
     options.wrt = {"r"};
     try {
         (void)sensitivities(netlist, options);
-        FAIL() << "a diode's network was differentiated";
+        FAIL() << "a diode's charges were differentiated";
     } catch (const SimulationError& e) {
-        EXPECT_NE(std::string(e.what()).find("'d1' is nonlinear"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("'d1' has nonlinear charges"), std::string::npos) << e.what();
     }
 }
 

@@ -136,6 +136,13 @@ public:
 
     // The modes the element's law gives at `at` (its hysteresis kept); true if they changed.
     virtual bool settle_modes(const LoadPoint& /*at*/, std::span<int> /*modes*/) const { return false; }
+
+    // Whether F may jump where a root crosses (a damped contact touching
+    // down, a comparison in a law), not only bend (a tyre spring lifting
+    // off, a force limit): across a jump the sensitivities of the states
+    // jump too, by a condition the sensitivity analysis does not apply, so
+    // it refuses such elements.
+    [[nodiscard]] virtual bool may_jump_at_roots() const { return mode_count() > 0; }
 };
 
 }  // namespace gravelsim

@@ -20,6 +20,9 @@ public:
     // v(a) - v(b) of two unknowns, for probes that are exactly that (so
     // their derivative is that of the unknowns); nullopt for the rest.
     [[nodiscard]] virtual std::optional<std::pair<Unknown, Unknown>> voltage_terminals() const { return std::nullopt; }
+    // The value can jump as the unknowns move (contact(), an expression
+    // with a comparison): it has no derivative with respect to them there.
+    [[nodiscard]] virtual bool may_jump() const { return false; }
 };
 using ProbePtr = std::unique_ptr<Probe>;
 
@@ -81,6 +84,7 @@ public:
     double value(const SolutionView& s, const SourceContext&) const override {
         return (s.value(delta_) > 0) != open_ ? 1.0 : 0.0;
     }
+    bool may_jump() const override { return true; }
 
 private:
     Unknown delta_;
@@ -105,6 +109,7 @@ public:
         : program_(std::move(program)), inputs_(std::move(inputs)) {}
     double value(const SolutionView& s, const SourceContext& ctx) const override;
     bool needs_rates() const override;
+    bool may_jump() const override;
 
 private:
     expr::Program program_;

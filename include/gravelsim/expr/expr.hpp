@@ -81,6 +81,10 @@ public:
     [[nodiscard]] std::size_t switching_count() const;
     void switching(std::span<const double> probe_values, std::span<double> out) const;
     [[nodiscard]] bool is_constant() const { return uses_probes_ == false; }
+    // Whether the value can jump as the probes move (a comparison, ?:, u(),
+    // sgn, floor), not only bend (abs, min, max): such an expression has no
+    // derivative along the probes where it switches.
+    [[nodiscard]] bool may_jump() const;
 
     // Many instances of one program at once (the springs of a chain written
     // as one B-source law): probe k of instance m is probe_columns[k * count
