@@ -83,8 +83,8 @@ class Netlist:
         """Exact derivatives of the .meas results (and .op, .ac tables) with
         respect to the top-level .param values named in `wrt`, as `gravelsim
         sens` computes them; `waveforms=True` adds every .print tran column's
-        derivative on the output grid. Linear networks only (SimulationError
-        names the element otherwise)."""
+        derivative on the output grid. Linear networks, and nonlinear ones whose
+        laws are continuous (SimulationError names the element otherwise)."""
         names = [wrt] if isinstance(wrt, str) else [str(n) for n in wrt]
         opts = [(str(k), float(v)) for k, v in (options or {}).items()]
         result = Sensitivities(self._core.sensitivities(names, _pairs(params), opts, waveforms))

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <complex>
 #include <map>
+#include <unordered_map>
 
 #include <fmt/format.h>
 
 #include "gravelsim/analysis/simulation_error.hpp"
+#include "delayed_sensitivity.hpp"
 #include "sensitivity_load.hpp"
 
 namespace gravelsim {
@@ -125,6 +127,13 @@ public:
         Coupling g, c;
         const double tstop = base.analysis.tran ? base.analysis.tran->tstop : 1.0;
         std::vector<bool> moving(base_elements, false);
+        // Delay lines always: their gain or delay may move what only their
+        // history (absent while this is decided) shows.
+        for (std::size_t e = 0; e < base_elements; ++e) {
+            if (!base.elements()[e]->delay_spec()) continue;
+            moving[e] = true;
+            for (std::size_t j = 0; j < 4; ++j) owners_[j][family.circuits[j]->elements()[e].get()] = base.elements()[e].get();
+        }
         for (std::size_t j = 0; j < 4; ++j) {
             const auto& elements = family.circuits[j]->elements();
             for (std::size_t e = 0; e < base_elements; ++e)
@@ -190,7 +199,10 @@ public:
         for (std::size_t j = 0; j < 4; ++j) {
             std::fill(scratch_[j].begin(), scratch_[j].end(), 0.0);
             SourceVector v(scratch_[j]);
-            for (const Element* e : sourcing_[j]) e->add_sources(ctx, v);
+            const ForwardedHistory history(ctx.history, &owners_[j]);
+            SourceContext perturbed = ctx;
+            if (ctx.history != nullptr) perturbed.history = &history;
+            for (const Element* e : sourcing_[j]) e->add_sources(perturbed, v);
         }
         for (std::size_t r = 0; r < size_; ++r) {
             const double d = richardson({scratch_[0][r], scratch_[1][r], scratch_[2][r], scratch_[3][r]});
@@ -209,6 +221,8 @@ private:
     std::size_t size_ = 0;
     std::vector<MatrixEntry> own_g_, own_c_, dg_, dc_;
     std::array<std::vector<const Element*>, 4> sourcing_;
+    // Each perturbed delay line's base line, whose history it reads.
+    std::array<std::unordered_map<const Element*, const Element*>, 4> owners_;
     std::unique_ptr<AcSensitivityTerms> ac_terms_;
     std::unique_ptr<SensitivityLoad> load_;
     // Per-run scratch: one network is integrated by one thread.
@@ -269,10 +283,26 @@ void require_supported(const Circuit& base) {
                     "law): the sensitivities would jump there too, which is not computed, for now",
                     e->kind(), e->name()));
         }
-        if (e->delay_spec())
-            throw SimulationError(fmt::format(
-                "{} '{}' is a delay line: sensitivities of delayed networks are not computed, for now", e->kind(),
-                e->name()));
+    }
+}
+
+// A delay line's perturbed copies read the base line's history, which holds
+// only where they sense the same signal (a sensed damper's force b v moves
+// with b).
+void require_fixed_senses(const Circuit& base, const PerturbedFamily& family) {
+    for (std::size_t e = 0; e < base.elements().size(); ++e) {
+        const auto spec = base.elements()[e]->delay_spec();
+        if (!spec) continue;
+        for (const auto& c : family.circuits) {
+            const auto other = c->elements()[e]->delay_spec();
+            const bool same = other && other->sense->terms == spec->sense->terms &&
+                              other->sense->source_gain == spec->sense->source_gain &&
+                              (other->sense->source == nullptr) == (spec->sense->source == nullptr);
+            if (!same)
+                throw SimulationError(fmt::format(
+                    "{} '{}' senses a signal that changes with parameter '{}': its sensitivity is not computed, for now",
+                    base.elements()[e]->kind(), base.elements()[e]->name(), family.parameter));
+        }
     }
 }
 
@@ -309,6 +339,7 @@ SensitivityNetwork::SensitivityNetwork(Circuit& base, std::vector<PerturbedFamil
     for (const auto& family : families_) {
         require_same_structure(base, family);
         require_fixed_initial_charges(base, family);
+        require_fixed_senses(base, family);
     }
     const std::size_t base_elements = base.elements().size();
     base.error_tested_unknowns = n_;
@@ -322,6 +353,13 @@ SensitivityNetwork::SensitivityNetwork(Circuit& base, std::vector<PerturbedFamil
         }
         base.add_element(std::make_unique<SensitivityBlock>(fmt::format("~sensitivity({})", p), base, base_elements,
                                                             offset(k), families_[k]));
+        for (std::size_t e = 0; e < base_elements; ++e) {
+            const Element& line = *base.elements()[e];
+            if (const auto spec = line.delay_spec())
+                base.add_element(std::make_unique<DelayedSensitivity>(fmt::format("~{}.d({})", line.name(), p), line,
+                                                                      *spec->sense, spec->delay,
+                                                                      static_cast<Unknown>(offset(k)), n_));
+        }
         for (std::size_t q = 0; q < base_integrals_; ++q) {
             // x(node)'s integrand v(node): its sensitivity is that of the node, s_k's unknown.
             if (auto v = base.integrands[q]->voltage_terminals()) {

@@ -190,14 +190,16 @@ C1 out 0 {c}
     EXPECT_NEAR(r.gradients[0][0], dm_dr(1e3), 1e-9 * std::abs(dm_dr(1e3)));
 }
 
-// Every .meas derivative of a netlist against Richardson differences of
-// tight runs of the same netlist (steps of `step` relative).
+// Every .meas derivative of a netlist (computed with `own` solver options,
+// the netlist's by default) against Richardson differences of tight runs of
+// the same netlist (steps of `step` relative).
 void expect_match_tight_differences(const std::string& path, const std::vector<std::string>& wrt,
                                     const std::vector<std::pair<std::string, double>>& tight, double step,
-                                    double tolerance) {
+                                    double tolerance, const std::vector<std::pair<std::string, double>>& own = {}) {
     const auto netlist = LoadedNetlist::from_file(path);
     SensitivityOptions options;
     options.wrt = wrt;
+    options.run.solver_options = own;
     const SensitivityResult r = sensitivities(netlist, options);
     ASSERT_FALSE(r.measurements.empty());
     for (std::size_t k = 0; k < r.parameters.size(); ++k) {
@@ -239,6 +241,17 @@ TEST(Sensitivities, DiodeClipper_MatchesDifferencesOfTightRuns) {
 TEST(Sensitivities, QuadraticDamper_MatchesDifferencesOfTightRuns) {
     expect_match_tight_differences(GRAVELSIM_TEST_DATA_DIR "/sens/quadratic_damper.net", {"c", "k", "f0"},
                                    {{"reltol", 1e-8}}, 1e-3, 1e-4);
+}
+
+// The study's active half car: the road force sensed, delayed by tau and
+// fed back through gain -active; by a spring, the delay and the gain. The
+// MAX of |zc| picks one of several near-equal peaks: steps of 1e-5 keep
+// the differences on one of them. Its micrometre peak is 0.5 % off at the
+// default reltol and its derivative by the delay 1 % at 1e-7 (the history
+// is interpolated between accepted steps), so both sides run at 1e-9.
+TEST(Sensitivities, ActiveHalfCarWithItsDelayLine_MatchesDifferencesOfTightRuns) {
+    expect_match_tight_differences(GRAVELSIM_SOURCE_DIR "/netlists/halfcar_active.net", {"kf", "tau", "active"},
+                                   {{"reltol", 1e-9}, {"vntol", 1e-12}}, 1e-5, 1e-4, {{"reltol", 1e-9}, {"vntol", 1e-12}});
 }
 
 TEST(Sensitivities, SwitchThatJumps_IsRefusedByName) {
