@@ -83,10 +83,11 @@ public:
         const std::size_t p = network_.parameter_count();
         derivatives_.resize(columns_ * p);
         for (std::size_t k = 0; k < p; ++k) {
-            network_.derivatives(s, k, std::span<double>(derivatives_).subspan(k * columns_, columns_),
-                                 [&](const Circuit& circuit, const SolutionView& view, std::span<double> f) {
+            network_.derivatives(s, ctx, k, std::span<double>(derivatives_).subspan(k * columns_, columns_),
+                                 [&](const Circuit& circuit, const SolutionView& view, const SourceContext& perturbed,
+                                     std::span<double> f) {
                                      for (std::size_t c = 0; c < columns_; ++c)
-                                         f[c] = circuit.outputs[c].probe->value(view, ctx);
+                                         f[c] = circuit.outputs[c].probe->value(view, perturbed);
                                  });
         }
         // A column that can jump (contact(), a comparison) has no derivative to give.
@@ -184,21 +185,21 @@ Table operating_point_table(const MnaSystem& system, const SensitivityNetwork& n
     auto add_row = [&](std::string label, double value, auto&& quantity) {
         t.labels.push_back(std::move(label));
         t.values.push_back(value);
-        for (std::size_t k = 0; k < network.parameter_count(); ++k) t.values.push_back(network.derivative(view, k, quantity));
+        for (std::size_t k = 0; k < network.parameter_count(); ++k) t.values.push_back(network.derivative(view, ctx, k, quantity));
     };
     for (std::size_t u = 0; u < network.base_size(); ++u) {
         const auto unknown = static_cast<Unknown>(u);
         if (!circuit.is_node(unknown)) continue;
         add_row(circuit.unknown_name(unknown), op.x[u],
-                [&](const Circuit&, const SolutionView& v) { return v.x[u]; });
+                [&](const Circuit&, const SolutionView& v, const SourceContext&) { return v.x[u]; });
     }
     for (std::size_t e = 0; e < circuit.elements().size(); ++e) {
         const Element& element = *circuit.elements()[e];
         if (element.name().front() == '~') continue;  // the sensitivity equations themselves
         auto i = element.current(view, ctx);
         if (!i) continue;
-        add_row("i(" + element.name() + ")", *i, [&](const Circuit& c, const SolutionView& v) {
-            return c.elements()[e]->current(v, ctx).value_or(0.0);
+        add_row("i(" + element.name() + ")", *i, [&](const Circuit& c, const SolutionView& v, const SourceContext& at) {
+            return c.elements()[e]->current(v, at).value_or(0.0);
         });
     }
     return t;

@@ -118,8 +118,8 @@ private:
 class SensitivityBlock final : public Element {
 public:
     SensitivityBlock(std::string name, const Circuit& base, std::size_t base_elements, std::size_t offset,
-                     const PerturbedFamily& family)
-        : Element(std::move(name), {}), offset_(static_cast<Unknown>(offset)) {
+                     const PerturbedFamily& family, const std::array<PerturbedHistory::Owners, 4>* owners)
+        : Element(std::move(name), {}), offset_(static_cast<Unknown>(offset)), owners_(owners) {
         Stamper own;
         for (std::size_t e = 0; e < base_elements; ++e) base.elements()[e]->stamp(own);
         own_g_ = own.g_entries();
@@ -127,13 +127,9 @@ public:
         Coupling g, c;
         const double tstop = base.analysis.tran ? base.analysis.tran->tstop : 1.0;
         std::vector<bool> moving(base_elements, false);
-        // Delay lines always: their gain or delay may move what only their
-        // history (absent while this is decided) shows.
-        for (std::size_t e = 0; e < base_elements; ++e) {
-            if (!base.elements()[e]->delay_spec()) continue;
-            moving[e] = true;
-            for (std::size_t j = 0; j < 4; ++j) owners_[j][family.circuits[j]->elements()[e].get()] = base.elements()[e].get();
-        }
+        // Delay lines always: they read s_k's history as well as z's.
+        for (std::size_t e = 0; e < base_elements; ++e)
+            if (base.elements()[e]->delay_spec()) moving[e] = true;
         for (std::size_t j = 0; j < 4; ++j) {
             const auto& elements = family.circuits[j]->elements();
             for (std::size_t e = 0; e < base_elements; ++e)
@@ -199,9 +195,12 @@ public:
         for (std::size_t j = 0; j < 4; ++j) {
             std::fill(scratch_[j].begin(), scratch_[j].end(), 0.0);
             SourceVector v(scratch_[j]);
-            const ForwardedHistory history(ctx.history, &owners_[j]);
             SourceContext perturbed = ctx;
-            if (ctx.history != nullptr) perturbed.history = &history;
+            std::optional<PerturbedHistory> past;
+            if (ctx.history != nullptr) {
+                past.emplace(ctx.history, &(*owners_)[j], sensitivity_offsets[j] * sensitivity_step);
+                perturbed.history = &*past;
+            }
             for (const Element* e : sourcing_[j]) e->add_sources(perturbed, v);
         }
         for (std::size_t r = 0; r < size_; ++r) {
@@ -221,8 +220,7 @@ private:
     std::size_t size_ = 0;
     std::vector<MatrixEntry> own_g_, own_c_, dg_, dc_;
     std::array<std::vector<const Element*>, 4> sourcing_;
-    // Each perturbed delay line's base line, whose history it reads.
-    std::array<std::unordered_map<const Element*, const Element*>, 4> owners_;
+    const std::array<PerturbedHistory::Owners, 4>* owners_;
     std::unique_ptr<AcSensitivityTerms> ac_terms_;
     std::unique_ptr<SensitivityLoad> load_;
     // Per-run scratch: one network is integrated by one thread.
@@ -236,8 +234,9 @@ public:
         : network_(network), k_(k), q_(q) {}
     double value(const SolutionView& s, const SourceContext& ctx) const override {
         const double scale = network_.family(k_).scale;
-        return scale * network_.derivative(s, k_, [&](const Circuit& c, const SolutionView& view) {
-            return c.integrands[q_]->value(view, ctx);
+        return scale * network_.derivative(s, ctx, k_, [&](const Circuit& c, const SolutionView& view,
+                                                            const SourceContext& perturbed) {
+            return c.integrands[q_]->value(view, perturbed);
         });
     }
     bool needs_rates() const override { return network_.family(k_).circuits[0]->integrands[q_]->needs_rates(); }
@@ -351,15 +350,20 @@ SensitivityNetwork::SensitivityNetwork(Circuit& base, std::vector<PerturbedFamil
             if (base.is_node(static_cast<Unknown>(u))) base.node(fmt::format("~d({})/d({})", label, p));
             else base.add_branch(sensitivity_label(label, p));
         }
-        base.add_element(std::make_unique<SensitivityBlock>(fmt::format("~sensitivity({})", p), base, base_elements,
-                                                            offset(k), families_[k]));
+        auto& owners = *delay_owners_.emplace_back(std::make_unique<std::array<PerturbedHistory::Owners, 4>>());
         for (std::size_t e = 0; e < base_elements; ++e) {
             const Element& line = *base.elements()[e];
-            if (const auto spec = line.delay_spec())
-                base.add_element(std::make_unique<DelayedSensitivity>(fmt::format("~{}.d({})", line.name(), p), line,
-                                                                      *spec->sense, spec->delay,
-                                                                      static_cast<Unknown>(offset(k)), n_));
+            const auto spec = line.delay_spec();
+            if (!spec) continue;
+            auto recorder = std::make_unique<DelayedSensitivity>(fmt::format("~{}.d({})", line.name(), p), line,
+                                                                 *spec->sense, spec->delay,
+                                                                 static_cast<Unknown>(offset(k)));
+            for (std::size_t j = 0; j < 4; ++j)
+                owners[j][families_[k].circuits[j]->elements()[e].get()] = {&line, recorder.get()};
+            base.add_element(std::move(recorder));
         }
+        base.add_element(std::make_unique<SensitivityBlock>(fmt::format("~sensitivity({})", p), base, base_elements,
+                                                            offset(k), families_[k], &owners));
         for (std::size_t q = 0; q < base_integrals_; ++q) {
             // x(node)'s integrand v(node): its sensitivity is that of the node, s_k's unknown.
             if (auto v = base.integrands[q]->voltage_terminals()) {
@@ -423,7 +427,10 @@ SensitivityMeasurements::SensitivityMeasurements(const Circuit& base, const Sens
 void SensitivityMeasurements::row(const SolutionView& s, const SourceContext& ctx) {
     base_.row(s, ctx);
     for (std::size_t k = 0; k < perturbed_.size(); ++k)
-        for (std::size_t j = 0; j < 4; ++j) perturbed_[k][j]->row(network_.perturbed_view(s, k, j), ctx);
+        for (std::size_t j = 0; j < 4; ++j) {
+            std::optional<PerturbedHistory> past;
+            perturbed_[k][j]->row(network_.perturbed_view(s, k, j), network_.perturbed_context(ctx, k, j, past));
+        }
 }
 
 SensitivityMeasurements::Results SensitivityMeasurements::results() const {

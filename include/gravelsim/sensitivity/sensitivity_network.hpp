@@ -21,11 +21,15 @@
 #include <array>
 #include <complex>
 #include <memory>
+#include <optional>
+#include <unordered_map>
+#include <utility>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "gravelsim/circuit/circuit.hpp"
+#include "gravelsim/circuit/delayed_signals.hpp"
 #include "gravelsim/circuit/measurement.hpp"
 
 namespace gravelsim {
@@ -37,6 +41,31 @@ inline constexpr std::array<int, 4> sensitivity_offsets{-2, -1, 1, 2};
 [[nodiscard]] inline double richardson(const std::array<double, 4>& f) {
     return (8.0 * (f[2] - f[1]) - (f[3] - f[0])) / (12.0 * sensitivity_step);
 }
+
+// The accepted past of a delay line of perturbed elaboration j, to first
+// order: the base line's history of its sensed signal plus j h times the
+// history of that signal along s_k (kept by the line's DelayedSensitivity).
+// Its lines' sources, currents and probes then read what they would read
+// in a run at the perturbed parameter.
+class PerturbedHistory final : public DelayedSignals {
+public:
+    // For each perturbed line: the base line and its sensitivity's recorder.
+    using Owners = std::unordered_map<const Element*, std::pair<const Element*, const Element*>>;
+    PerturbedHistory(const DelayedSignals* real, const Owners* owners, double h) : real_(real), owners_(owners), h_(h) {}
+    [[nodiscard]] double value(const Element& owner, double t) const override {
+        const auto& [line, sensitivity] = owners_->at(&owner);
+        return real_->value(*line, t) + h_ * real_->value(*sensitivity, t);
+    }
+    [[nodiscard]] double rate(const Element& owner, double t) const override {
+        const auto& [line, sensitivity] = owners_->at(&owner);
+        return real_->rate(*line, t) + h_ * real_->rate(*sensitivity, t);
+    }
+
+private:
+    const DelayedSignals* real_;
+    const Owners* owners_;
+    double h_;
+};
 
 // One parameter: its value, its scale pbar (|p|, or 1 for p = 0) and the
 // netlist elaborated at the four perturbed values.
@@ -73,12 +102,32 @@ public:
     [[nodiscard]] std::span<const std::complex<double>> perturbed_phasors(std::span<const std::complex<double>> x,
                                                                         std::size_t k, std::size_t j) const;
 
+    // The delay-line owners of family k's perturbed elaborations (PerturbedHistory).
+    [[nodiscard]] const std::array<PerturbedHistory::Owners, 4>& delay_owners(std::size_t k) const {
+        return *delay_owners_[k];
+    }
+    // ctx as perturbed elaboration j of family k reads it: its delay lines'
+    // past perturbed; `storage` holds that past while the context is used.
+    [[nodiscard]] SourceContext perturbed_context(const SourceContext& ctx, std::size_t k, std::size_t j,
+                                                  std::optional<PerturbedHistory>& storage) const {
+        SourceContext c = ctx;
+        if (ctx.history != nullptr) {
+            storage.emplace(ctx.history, &(*delay_owners_[k])[j], sensitivity_offsets[j] * sensitivity_step);
+            c.history = &*storage;
+        }
+        return c;
+    }
+
     // df/dp_k of a quantity that the perturbed circuit j computes from its
-    // perturbed view: value(circuit, view).
+    // perturbed view and context: value(circuit, view, ctx).
     template <class Quantity>
-    [[nodiscard]] double derivative(const SolutionView& s, std::size_t k, Quantity&& value) const {
+    [[nodiscard]] double derivative(const SolutionView& s, const SourceContext& ctx, std::size_t k,
+                                    Quantity&& value) const {
         std::array<double, 4> f{};
-        for (std::size_t j = 0; j < 4; ++j) f[j] = value(*families_[k].circuits[j], perturbed_view(s, k, j));
+        for (std::size_t j = 0; j < 4; ++j) {
+            std::optional<PerturbedHistory> past;
+            f[j] = value(*families_[k].circuits[j], perturbed_view(s, k, j), perturbed_context(ctx, k, j, past));
+        }
         return richardson(f) / families_[k].scale;
     }
 
@@ -86,11 +135,15 @@ public:
     // once): values(circuit, view, f) writes the quantities into f, and
     // out[i] receives d(quantity i)/dp_k.
     template <class Quantities>
-    void derivatives(const SolutionView& s, std::size_t k, std::span<double> out, Quantities&& values) const {
+    void derivatives(const SolutionView& s, const SourceContext& ctx, std::size_t k, std::span<double> out,
+                     Quantities&& values) const {
         const std::size_t count = out.size();
         scratch_.resize(4 * count);
-        for (std::size_t j = 0; j < 4; ++j)
-            values(*families_[k].circuits[j], perturbed_view(s, k, j), std::span<double>(scratch_).subspan(j * count, count));
+        for (std::size_t j = 0; j < 4; ++j) {
+            std::optional<PerturbedHistory> past;
+            values(*families_[k].circuits[j], perturbed_view(s, k, j), perturbed_context(ctx, k, j, past),
+                   std::span<double>(scratch_).subspan(j * count, count));
+        }
         for (std::size_t i = 0; i < count; ++i)
             out[i] = richardson({scratch_[i], scratch_[count + i], scratch_[2 * count + i], scratch_[3 * count + i]}) /
                      families_[k].scale;
@@ -100,6 +153,7 @@ private:
     std::size_t n_;
     std::size_t base_integrals_;
     std::vector<PerturbedFamily> families_;
+    std::vector<std::unique_ptr<std::array<PerturbedHistory::Owners, 4>>> delay_owners_;
     mutable std::vector<double> x_, xdot_, integrals_, scratch_;
     mutable std::vector<std::complex<double>> phasors_;
 };
