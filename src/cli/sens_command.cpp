@@ -71,7 +71,10 @@ int run_sens(const SensOptions& o) {
             std::fputs("gravelsim: warning: the netlist has no .meas tran and no .op: nothing to differentiate "
                        "(--waveforms FILE gives the .print columns' derivatives)\n",
                        stderr);
-        if (o.stats) std::fprintf(stderr, "gravelsim: %ld integrator steps\n", r.steps);
+        if (o.stats)
+            std::fprintf(stderr, "gravelsim: %zu unknowns with the sensitivities, %ld integrator steps, %ld error-test "
+                         "failures, %ld nonlinear failures\n",
+                         r.unknowns, r.steps, r.error_test_failures, r.nonlinear_failures);
         // A netlist with only .op has no measurement table unless one is asked for.
         if (!r.measurements.empty() || !r.op || !o.output.empty()) write_measurements(r, o.output);
         if (r.waveforms) write_table(*r.waveforms, o.waveforms);

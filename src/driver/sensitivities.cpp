@@ -251,6 +251,7 @@ SensitivityResult sensitivities(const LoadedNetlist& netlist, const SensitivityO
     if (circuit.analysis.options.solver == SolverChoice::automatic && circuit.unknown_count() > dense_sensitivity_limit)
         circuit.analysis.options.solver = SolverChoice::klu;
     MnaSystem system(circuit);
+    result.unknowns = system.size();
     if (circuit.analysis.op) result.op = operating_point_table(system, network, result.warnings);
     if (circuit.analysis.tran) {
         SensitivityMeasurements measurements(circuit, network);
@@ -258,6 +259,8 @@ SensitivityResult sensitivities(const LoadedNetlist& netlist, const SensitivityO
         SensitivitySink sink(circuit, columns, network, measurements, waveforms ? &rows : nullptr);
         TransientStats stats = run_transient(system, circuit.analysis, sink, options.run.stop);
         result.steps = stats.steps;
+        result.error_test_failures = stats.error_test_failures;
+        result.nonlinear_failures = stats.nonlinear_failures;
         for (auto& w : stats.warnings) result.warnings.push_back(std::move(w));
         SensitivityMeasurements::Results measured;
         try {

@@ -31,6 +31,9 @@ struct SensitivityResult {
     std::optional<Table> ac;
     std::vector<std::string> warnings;
     long steps = 0;  // integrator steps of the transient
+    long error_test_failures = 0;
+    long nonlinear_failures = 0;
+    std::size_t unknowns = 0;  // the network's with its sensitivities
 };
 
 // Throws NetlistError for bad parameters, std::invalid_argument for a name
