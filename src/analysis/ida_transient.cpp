@@ -61,9 +61,6 @@ constexpr std::size_t max_influence_entries = 2'000'000;
 
 // Dense LU beats KLU's bookkeeping on tiny systems; above this, sparsity wins.
 constexpr std::size_t dense_size_limit = 60;
-// The absolute tolerance of an integral left out of the error test: its
-// weight in IDAS's norm is then nil for any value a run can reach.
-constexpr double untested_atol = 1e300;
 
 // State shared with the C callbacks through IDA's user-data pointer.
 struct CallbackState {
@@ -300,11 +297,8 @@ private:
         // the states (1e-12 A asked of a current's rate through a 6 nH
         // inductor's 1.6e8 gain held a node to 3.6e-22 V: Newton could not
         // converge, and a network at rest took 5 million steps).
-        // Nor does an unknown left out of the error test (a sensitivity) ask
-        // anything of the states it is derived from.
-        const std::size_t asking = std::min(n0_, sys_.circuit().error_tested_unknowns);
         for (auto& targets : state_.influence)
-            std::erase_if(targets, [asking](const auto& target) { return static_cast<std::size_t>(target.first) >= asking; });
+            std::erase_if(targets, [this](const auto& target) { return static_cast<std::size_t>(target.first) >= n0_; });
         const bool suppress = set_error_test_mask();
         set_tolerances();
         check(IDAWFtolerances(mem, weights_callback), "IDAWFtolerances");
@@ -331,17 +325,8 @@ private:
             // car: passive zc within 2.8e-5, the active car's micrometre zc
             // within 5.3e-4 of a tight reference; a tighter floor only added
             // steps and made that drift worse.
-            const double quad_rtol = spec_.options.reltol * ida_rtol_per_reltol, quad_atol = 1e-3 * spec_.options.vntol;
-            const std::size_t tested = std::min(quadratures_, sys_.circuit().error_tested_integrals);
-            if (tested == quadratures_) {
-                check(IDAQuadSStolerances(mem, quad_rtol, quad_atol), "IDAQuadSStolerances");
-            } else {
-                // Integrals of sensitivities ride on the steps the others choose.
-                quad_atol_ = std::make_unique<sundials::Vector>(quadratures_, ctx_);
-                auto a = quad_atol_->data();
-                for (std::size_t i = 0; i < quadratures_; ++i) a[i] = i < tested ? quad_atol : untested_atol;
-                check(IDAQuadSVtolerances(mem, quad_rtol, quad_atol_->get()), "IDAQuadSVtolerances");
-            }
+            check(IDAQuadSStolerances(mem, spec_.options.reltol * ida_rtol_per_reltol, 1e-3 * spec_.options.vntol),
+                  "IDAQuadSStolerances");
             check(IDASetQuadErrCon(mem, SUNTRUE), "IDASetQuadErrCon");
         }
         check(IDASetInitStep(mem, initial_step(0.0)), "IDASetInitStep");
@@ -693,7 +678,6 @@ private:
     std::size_t quadratures_;
     sundials::Context ctx_;
     sundials::Vector y_, yp_, out_, out_rate_, id_, q_, q_out_;
-    std::unique_ptr<sundials::Vector> quad_atol_;  // per integral, where some are not error-tested
     sundials::IdaMemory ida_;
     SignalHistory history_;
     SourceTerms sources_;

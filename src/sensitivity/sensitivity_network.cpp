@@ -342,7 +342,6 @@ SensitivityNetwork::SensitivityNetwork(Circuit& base, std::vector<PerturbedFamil
     }
     const std::size_t base_elements = base.elements().size();
     base.error_tested_unknowns = n_;
-    base.error_tested_integrals = base_integrals_;
     for (std::size_t k = 0; k < families_.size(); ++k) {
         const std::string& p = families_[k].parameter;
         for (std::size_t u = 0; u < n_; ++u) {

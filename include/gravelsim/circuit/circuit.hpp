@@ -65,8 +65,6 @@ public:
     // SensitivityNetwork, whose steps the network's own accuracy sets
     // (IDAS's errconS = false, its default).
     std::size_t error_tested_unknowns = static_cast<std::size_t>(-1);
-    // The same for the integrals of integrands (the sensitivities' x()).
-    std::size_t error_tested_integrals = static_cast<std::size_t>(-1);
 
     static bool is_ground_name(std::string_view lower_name);
 
