@@ -11,6 +11,7 @@
 #include "gravelsim/driver/driver.hpp"
 #include "gravelsim/optimize/optimizer.hpp"
 #include "gravelsim/output/csv_writer.hpp"
+#include "library_errors.hpp"
 #include "parameter_arguments.hpp"
 #include "signal_watcher.hpp"
 
@@ -129,7 +130,7 @@ void write_front(const std::vector<api::ParetoPoint>& front, const std::string& 
 }
 
 int run_optimize(const OptimizeArguments& a) {
-    try {
+    return reporting_library_errors("optimize", [&]() -> int {
         auto overrides = parameter_arguments(a.parameters);
         if (!overrides) return exit_bad_input;
         api::OptimizeOptions o;
@@ -164,19 +165,7 @@ int run_optimize(const OptimizeArguments& a) {
         print_summary(r, o);
         write_evaluations(r, a.output);
         return r.converged ? exit_success : exit_simulation_failed;
-    } catch (const api::NetlistError& e) {
-        std::fputs(e.what(), stderr);
-        return exit_bad_input;
-    } catch (const std::invalid_argument& e) {
-        std::fprintf(stderr, "gravelsim: error: %s\n", e.what());
-        return exit_bad_input;
-    } catch (const Interrupted&) {
-        std::fputs("gravelsim: interrupted; nothing written\n", stderr);
-        return exit_simulation_failed;
-    } catch (const std::runtime_error& e) {
-        std::fprintf(stderr, "gravelsim: optimize: %s\n", e.what());
-        return exit_simulation_failed;
-    }
+    });
 }
 
 }  // namespace
@@ -185,7 +174,9 @@ CLI::App* add_optimize_command(CLI::App& app, int& exit_code) {
     auto a = std::make_shared<OptimizeArguments>();
     auto* command = app.add_subcommand(
         "optimize", "Minimise a .meas result over .param values within bounds and limits (NLopt, exact gradients)");
-    command->add_option("netlist", a->netlist, "Linear netlist with .meas tran cards")->required()->check(CLI::ExistingFile);
+    command->add_option("netlist", a->netlist, "Netlist with .meas tran cards (linear, or nonlinear with continuous laws)")
+        ->required()
+        ->check(CLI::ExistingFile);
     command->add_option("--vary", a->vary, "NAME=LO:HI: a top-level .param to vary within its bounds (repeatable)")
         ->required();
     command->add_option("--minimize", a->minimize, "The .meas result to minimise");

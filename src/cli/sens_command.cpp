@@ -10,6 +10,7 @@
 #include "gravelsim/driver/driver.hpp"
 #include "gravelsim/driver/sensitivities.hpp"
 #include "gravelsim/output/csv_writer.hpp"
+#include "library_errors.hpp"
 #include "parameter_arguments.hpp"
 #include "signal_watcher.hpp"
 
@@ -56,7 +57,7 @@ void write_table(const api::Table& table, const std::string& output) {
 int run_sens(const SensOptions& o) {
     auto overrides = parameter_arguments(o.parameters);
     if (!overrides) return exit_bad_input;
-    try {
+    return reporting_library_errors("sens", [&]() -> int {
         const api::LoadedNetlist netlist = api::LoadedNetlist::from_file(o.netlist);
         StopRequest stop;
         SignalWatcher watcher(stop);
@@ -81,22 +82,7 @@ int run_sens(const SensOptions& o) {
         if (r.op) write_table(*r.op, o.op_output.empty() ? std::string("-") : o.op_output);
         if (r.ac && !o.ac_output.empty()) write_table(*r.ac, o.ac_output);
         return exit_success;
-    } catch (const api::NetlistError& e) {
-        std::fputs(e.what(), stderr);
-        return exit_bad_input;
-    } catch (const std::invalid_argument& e) {
-        std::fprintf(stderr, "gravelsim: error: %s\n", e.what());
-        return exit_bad_input;
-    } catch (const Interrupted&) {
-        std::fputs("gravelsim: interrupted; nothing written\n", stderr);
-        return exit_simulation_failed;
-    } catch (const SimulationError& e) {
-        std::fprintf(stderr, "gravelsim: sens: %s\n", e.what());
-        return exit_simulation_failed;
-    } catch (const std::runtime_error& e) {
-        std::fprintf(stderr, "gravelsim: error: %s\n", e.what());
-        return exit_simulation_failed;
-    }
+    });
 }
 
 }  // namespace

@@ -117,9 +117,12 @@ private:
 // the sources' derivatives on the right.
 class SensitivityBlock final : public Element {
 public:
-    SensitivityBlock(std::string name, const Circuit& base, std::size_t base_elements, std::size_t offset,
-                     const PerturbedFamily& family, const std::array<PerturbedHistory::Owners, 4>* owners)
-        : Element(std::move(name), {}), offset_(static_cast<Unknown>(offset)), owners_(owners) {
+    // `size`: the network's own unknowns (base has more by now: the
+    // sensitivities of this parameter and of those before it).
+    SensitivityBlock(std::string name, const Circuit& base, std::size_t base_elements, std::size_t size,
+                     std::size_t offset, const PerturbedFamily& family,
+                     const std::array<PerturbedHistory::Owners, 4>* owners)
+        : Element(std::move(name), {}), offset_(static_cast<Unknown>(offset)), size_(size), owners_(owners) {
         Stamper own;
         for (std::size_t e = 0; e < base_elements; ++e) base.elements()[e]->stamp(own);
         own_g_ = own.g_entries();
@@ -134,7 +137,7 @@ public:
             const auto& elements = family.circuits[j]->elements();
             for (std::size_t e = 0; e < base_elements; ++e)
                 if (elements[e]->has_sources() &&
-                    sources_differ(*base.elements()[e], *elements[e], base.unknown_count(), tstop))
+                    sources_differ(*base.elements()[e], *elements[e], size, tstop))
                     moving[e] = true;
         }
         for (std::size_t j = 0; j < 4; ++j) {
@@ -153,7 +156,6 @@ public:
         };
         derivatives(g, dg_);
         derivatives(c, dc_);
-        size_ = base.unknown_count();
         std::vector<const FrequencyTerms*> own_terms;
         std::array<std::vector<const FrequencyTerms*>, 4> perturbed_terms;
         for (std::size_t e = 0; e < base_elements; ++e)
@@ -363,7 +365,7 @@ SensitivityNetwork::SensitivityNetwork(Circuit& base, std::vector<PerturbedFamil
             base.add_element(std::move(recorder));
         }
         base.add_element(std::make_unique<SensitivityBlock>(fmt::format("~sensitivity({})", p), base, base_elements,
-                                                            offset(k), families_[k], &owners));
+                                                            n_, offset(k), families_[k], &owners));
         for (std::size_t q = 0; q < base_integrals_; ++q) {
             // x(node)'s integrand v(node): its sensitivity is that of the node, s_k's unknown.
             if (auto v = base.integrands[q]->voltage_terminals()) {
