@@ -11,6 +11,7 @@
 #include "gravelsim/driver/driver.hpp"
 #include "gravelsim/optimize/optimizer.hpp"
 #include "gravelsim/output/csv_writer.hpp"
+#include "gravelsim/util/suggest.hpp"
 #include "library_errors.hpp"
 #include "parameter_arguments.hpp"
 #include "signal_watcher.hpp"
@@ -45,7 +46,7 @@ api::VariedParameter varied(const std::string& text) {
     std::smatch m;
     if (!std::regex_match(text, m, form)) throw UsageError(fmt::format("--vary expects NAME=LO:HI, got '{}'", text));
     api::VariedParameter v{m[1].str(), number(m[2].str(), "--vary " + text), number(m[3].str(), "--vary " + text)};
-    for (auto& c : v.name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    v.name = to_lower(v.name);
     return v;
 }
 
@@ -55,13 +56,8 @@ api::MeasurementLimit limit(const std::string& text) {
     if (!std::regex_match(text, m, form))
         throw UsageError(fmt::format("--subject-to expects 'MEAS<=VALUE' or 'MEAS>=VALUE', got '{}'", text));
     api::MeasurementLimit l{m[1].str(), m[2].str() == "<=", number(m[3].str(), "--subject-to " + text)};
-    for (auto& c : l.measurement) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    l.measurement = to_lower(l.measurement);
     return l;
-}
-
-std::string lower(std::string s) {
-    for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
 }
 
 void print_progress(const api::OptimizeEvaluation& e, const api::OptimizeOptions& o) {
@@ -136,7 +132,7 @@ int run_optimize(const OptimizeArguments& a) {
         api::OptimizeOptions o;
         for (const auto& v : a.vary) o.vary.push_back(varied(v));
         for (const auto& l : a.limits) o.limits.push_back(limit(l));
-        o.minimize = lower(a.minimize);
+        o.minimize = to_lower(a.minimize);
         if (a.method == "slsqp") o.method = api::OptimizeMethod::slsqp;
         else if (a.method == "mma") o.method = api::OptimizeMethod::mma;
         else throw UsageError(fmt::format("--method expects slsqp or mma, got '{}'", a.method));
@@ -153,7 +149,7 @@ int run_optimize(const OptimizeArguments& a) {
         if (!a.pareto.empty()) {
             const auto comma = a.pareto.find(',');
             if (comma == std::string::npos) throw UsageError("--pareto expects MEAS_A,MEAS_B");
-            const std::string first = lower(a.pareto.substr(0, comma)), second = lower(a.pareto.substr(comma + 1));
+            const std::string first = to_lower(a.pareto.substr(0, comma)), second = to_lower(a.pareto.substr(comma + 1));
             const auto front = api::pareto_front(netlist, o, first, second, a.points);
             write_front(front, first, second, a.output);
             for (const auto& p : front)

@@ -15,6 +15,7 @@
 #include "gravelsim/comfort/iso2631.hpp"
 #include "gravelsim/mna/mna_system.hpp"
 #include "gravelsim/sensitivity/sensitivity_network.hpp"
+#include "gravelsim/util/suggest.hpp"
 #include "analysis_outputs.hpp"
 #include "netlist_state.hpp"
 
@@ -24,11 +25,6 @@ namespace {
 // The largest network with its sensitivities that a dense LU solves faster
 // than KLU (measured on the study's half car: 4 unknowns and 1 to 4 parameters).
 constexpr std::size_t dense_sensitivity_limit = 16;
-
-std::string lower(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return s;
-}
 
 void apply_run_options(const RunOptions& options, Circuit& circuit) {
     if (options.tstop && circuit.analysis.tran) {
@@ -227,7 +223,7 @@ SensitivityResult sensitivities(const LoadedNetlist& netlist, const SensitivityO
 
     std::vector<PerturbedFamily> families;
     for (const auto& name : options.wrt) {
-        const std::string key = lower(name);
+        const std::string key = to_lower(name);
         if (std::find(result.parameters.begin(), result.parameters.end(), key) != result.parameters.end())
             throw std::invalid_argument(fmt::format("parameter '{}' is named twice", key));
         result.parameters.push_back(key);
