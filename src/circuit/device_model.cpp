@@ -61,22 +61,23 @@ const std::vector<ModelType>& model_types() {
              {"TCE", 0.0, "exponential temperature coefficient (%/K)"},
              {"TNOM", 27.0, "temperature of the nominal values (C)"},
          },
-         {"KF", "AF", "LF", "WF", "EF", "BV_MAX", "NOISY"}},
+         {"KF", "AF", "LF", "WF", "EF", "BV_MAX", "NOISY", "LEVEL"}},
         {"c",
          "capacitor",
          {
              {"CAP", nan, "default capacitance (F)"},
              {"CJ", nan, "junction bottom capacitance (F/m^2): C = CJ (L - SHORT)(W - NARROW) + 2 CJSW (L - SHORT + W - NARROW)"},
              {"CJSW", 0.0, "junction sidewall capacitance (F/m)"},
-             {"DEFW", 1e-6, "default width (m)"},
-             {"DEFL", nan, "default length (m)"},
+             {"DEFW", 1e-6, "default width (m)", {"W"}},
+             {"DEFL", nan, "default length (m)", {"L"}},
              {"NARROW", 0.0, "narrowing of the width (m)"},
              {"SHORT", 0.0, "shortening of the length (m)"},
              {"TC1", 0.0, "first-order temperature coefficient (1/K)"},
              {"TC2", 0.0, "second-order temperature coefficient (1/K^2)"},
              {"TNOM", 27.0, "temperature of the nominal values (C)"},
          },
-         {"BV_MAX"}},
+         // C: ngspice's flag that the model is a capacitor's.
+         {"BV_MAX", "LEVEL", "C"}},
         {"l",
          "inductor",
          {
@@ -85,7 +86,8 @@ const std::vector<ModelType>& model_types() {
              {"TC2", 0.0, "second-order temperature coefficient (1/K^2)"},
              {"TNOM", 27.0, "temperature of the nominal values (C)"},
          },
-         {}},
+         // L: ngspice's flag that the model is an inductor's (Xyce reads it as a multiplier).
+         {"LEVEL", "L"}},
     };
     return types;
 }

@@ -130,8 +130,11 @@ void Elaborator::read_model(const netlist::DotCard& card, std::unordered_map<std
             bool ignored = false;
             for (auto name : type->ignored) ignored = ignored || iequals(name, a.name);
             if (ignored) {
-                const char* why = model.type == "d" ? "the run is at TNOM, without noise or sidewall terms"
-                                                    : "noise and breakdown limits are not modelled";
+                const bool flag = (model.type == "c" && iequals(a.name, "c")) || (model.type == "l" && iequals(a.name, "l"));
+                const char* why = flag                        ? "in ngspice only a flag naming the device kind"
+                                  : model.type == "d"         ? "the run is at TNOM, without noise or sidewall terms"
+                                  : iequals(a.name, "level") ? "ngspice has one level of this model"
+                                                              : "noise and breakdown limits are not modelled";
                 diags_.warning(a.name_loc, fmt::format("{}: model parameter '{}' is not modelled by gravelsim ({}); "
                                                        "ignored",
                                                        model.name, a.name, why));

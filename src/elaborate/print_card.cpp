@@ -163,15 +163,7 @@ void Elaborator::read_print(const netlist::DotCard& card) {
                 circuit_->outputs.push_back({call_header(item), std::move(probe), item.loc});
             continue;
         }
-        // Xyce's output options: gravelsim always writes CSV, to -o FILE or standard output.
-        if (item.kind == netlist::Item::Kind::assignment && !item.value.braced &&
-            (iequals(item.name, "format") || iequals(item.name, "file") || iequals(item.name, "delimiter") ||
-             iequals(item.name, "precision") || iequals(item.name, "width"))) {
-            diags_.warning(item.name_loc, fmt::format("Xyce's .print option {}={} is ignored: gravelsim writes CSV, "
-                                                      "to the file given with -o (or to standard output)",
-                                                      to_lower(item.name), item.value.text));
-            continue;
-        }
+        if (skip_xyce_print_option(item)) continue;
         if (item.kind == netlist::Item::Kind::value && !item.value.braced && iequals(item.value.text, "all")) {
             circuit_->add_every_signal_output();
             continue;
@@ -195,12 +187,32 @@ void Elaborator::read_print(const netlist::DotCard& card) {
     }
 }
 
+// Xyce's output options: gravelsim always writes CSV, to -o FILE or standard
+// output. Warned about and consumed; false for every other item.
+bool Elaborator::skip_xyce_print_option(const netlist::Item& item) {
+    if (item.kind != netlist::Item::Kind::assignment || item.value.braced) return false;
+    if (!(iequals(item.name, "format") || iequals(item.name, "file") || iequals(item.name, "delimiter") ||
+          iequals(item.name, "precision") || iequals(item.name, "width")))
+        return false;
+    diags_.warning(item.name_loc, fmt::format("Xyce's .print option {}={} is ignored: gravelsim writes CSV, "
+                                              "to the file given with -o (or to standard output)",
+                                              to_lower(item.name), item.value.text));
+    return true;
+}
+
 // .print ac: ngspice's vm vp vdb vr vi (node voltages) and im ip idb ir ii
 // (element currents), plus the mechanical xm xp xdb (displacement V/jw) and
 // am ap adb (acceleration jwV).
 void Elaborator::read_print_ac(const netlist::DotCard& card) {
     for (std::size_t k = 1; k < card.items.size(); ++k) {
         const auto& item = card.items[k];
+        if (skip_xyce_print_option(item)) continue;
+        if (item.kind == netlist::Item::Kind::value && item.value.braced) {
+            diags_.warning(item.loc, fmt::format("the expression column {{{}}} of .print ac is not written: gravelsim's "
+                                                 ".print ac takes probes (vm(), vp(), vdb(), vr(), vi(), im(), ...)",
+                                                 item.value.text));
+            continue;
+        }
         if (item.kind != netlist::Item::Kind::call) {
             diags_.error(item.loc, "expected an AC probe such as vm(node), vp(node), vdb(a,b), im(element), xm(node)");
             continue;

@@ -422,9 +422,15 @@ std::unique_ptr<LoadBatch> BehaviouralSource::make_batch(std::span<const Nonline
 namespace {
 
 std::unique_ptr<Element> make_expression_source(CardReader& reader, Unknown a, Unknown b, const netlist::Value& text,
-                                                BehaviouralSource::Output output, const char* kind) {
+                                                BehaviouralSource::Output output, const char* kind,
+                                                double multiplier = 1.0) {
     expr::NodePtr tree = expr::parse(text.text, text.loc, reader.context().diags());
     if (!tree) return nullptr;
+    if (multiplier != 1.0) {
+        // ngspice's m= on a G source: that many in parallel, the expression times m.
+        auto m = std::make_shared<expr::Node>(expr::Node{expr::Node::Kind::number, text.loc, multiplier, "", "", {}});
+        tree = std::make_shared<expr::Node>(expr::Node{expr::Node::Kind::binary, text.loc, 0, "*", "", {tree, m}});
+    }
     std::vector<Slot> slots;
     ProbeBinder binder(reader, slots);
     auto program = expr::compile(*tree, binder, reader.context().diags());
@@ -461,17 +467,28 @@ std::unique_ptr<Element> make_behavioural_force(CardReader& reader, Unknown on, 
     return make_expression_source(reader, against, on, law, BehaviouralSource::Output::current, "behavioural force");
 }
 
-bool has_value_expression(const CardReader& reader) { return reader.find_option("value") != nullptr; }
+// VALUE={expr} on E and G; ngspice 39 also reads G's expression as cur='expr'.
+bool has_value_expression(const CardReader& reader) {
+    return reader.find_option("value") != nullptr ||
+           (std::tolower(static_cast<unsigned char>(reader.name()[0])) == 'g' && reader.find_option("cur") != nullptr);
+}
 
 std::unique_ptr<Element> build_value_source(CardReader& reader, bool voltage) {
     auto a = reader.next_node("positive output node");
     auto b = reader.next_node("negative output node");
     const netlist::Value* value = reader.option_text("value");
-    bool clean = reader.finish({"value"});
-    if (!a || !b || !clean || value == nullptr) return nullptr;
-    return make_expression_source(reader, *a, *b, *value,
+    const netlist::Value* cur = voltage ? nullptr : reader.option_text("cur");
+    std::optional<double> multiplier = voltage ? std::nullopt : reader.option("m");
+    bool clean = reader.finish(voltage ? std::vector<std::string>{"value"} : std::vector<std::string>{"value", "cur", "m"});
+    if (!a || !b || !clean || (value == nullptr) == (cur == nullptr)) {
+        if (value != nullptr && cur != nullptr)
+            reader.error(cur->loc, fmt::format("{}: give either VALUE= or cur=, not both", reader.name()));
+        return nullptr;
+    }
+    return make_expression_source(reader, *a, *b, value != nullptr ? *value : *cur,
                                   voltage ? BehaviouralSource::Output::voltage : BehaviouralSource::Output::current,
-                                  voltage ? "voltage source (VALUE=)" : "current source (VALUE=)");
+                                  voltage ? "voltage source (VALUE=)" : "current source (VALUE=)",
+                                  multiplier.value_or(1.0));
 }
 
 }  // namespace gravelsim::elements

@@ -213,18 +213,21 @@ std::unique_ptr<Element> build_vcvs(CardReader& reader) {
 std::unique_ptr<Element> build_vccs(CardReader& reader) {
     if (has_value_expression(reader)) return build_value_source(reader, false);
     auto t = read_voltage_controlled(reader, "transconductance");
-    bool clean = reader.finish();
+    // ngspice's m= (parallel copies) exists on G and F, not on E and H.
+    auto m = reader.option("m");
+    bool clean = reader.finish({"m"});
     if (!t || !clean) return nullptr;
     return std::make_unique<Vccs>(reader.context().qualified(reader.name()), reader.loc(), t->a, t->b, t->c, t->d,
-                                  t->gain);
+                                  t->gain * m.value_or(1.0));
 }
 
 std::unique_ptr<Element> build_cccs(CardReader& reader) {
     auto t = read_current_controlled(reader, "current gain");
-    bool clean = reader.finish();
+    auto m = reader.option("m");
+    bool clean = reader.finish({"m"});
     if (!t || !clean) return nullptr;
     return std::make_unique<Cccs>(reader.context().qualified(reader.name()), reader.loc(), t->a, t->b,
-                                  std::move(t->controller), t->controller_loc, t->gain);
+                                  std::move(t->controller), t->controller_loc, t->gain * m.value_or(1.0));
 }
 
 std::unique_ptr<Element> build_ccvs(CardReader& reader) {

@@ -105,6 +105,8 @@ private:
     const char* kind_;
 };
 
+constexpr double kNgspiceZeroResistance = 1e-3;
+
 bool check_nonzero(CardReader& reader, double value, std::string_view quantity) {
     if (value != 0.0) return true;
     // The value may come from an instance parameter: name the instance path.
@@ -135,7 +137,16 @@ std::unique_ptr<Element> build_resistor(CardReader& reader) {
     std::vector<std::string> known = passive_options(PassiveKind::resistor);
     known.emplace_back("ac");
     bool clean = reader.finish(known);
-    if (!t || !clean || !check_nonzero(reader, t->value, "resistance")) return nullptr;
+    if (!t || !clean) return nullptr;
+    if (t->value == 0.0) {
+        // ngspice 39 replaces a zero resistance by 1 mOhm rather than refuse
+        // the deck; its suites rely on that, so do the same, and say so.
+        t->value = kNgspiceZeroResistance;
+        reader.context().diags().warning(
+            reader.loc(), fmt::format("{}: a zero resistance is taken as 1 mOhm, as ngspice 39 does (a 0 V "
+                                      "source is an ideal short)",
+                                      reader.context().qualified(reader.name())));
+    }
     auto conductance_of = [&](double r, const char* what) -> std::optional<double> {
         if (std::isfinite(1.0 / r)) return 1.0 / r;
         reader.error(reader.loc(), fmt::format("{}: {} {} is too small: its conductance overflows",

@@ -72,6 +72,26 @@ struct FunctionText {
     std::vector<netlist::Value> args;
 };
 
+// ngspice's inputs of its .disto analysis: DISTOF1 [mag [phase]], DISTOF2 ...
+bool is_distortion_keyword(std::string_view word) { return iequals(word, "distof1") || iequals(word, "distof2"); }
+
+bool is_plain_value(const netlist::Item* item) {
+    return item != nullptr && item->kind == netlist::Item::Kind::value && !item->value.braced &&
+           !iequals(item->value.text, "dc") && !iequals(item->value.text, "ac") &&
+           !is_source_function(item->value.text) && !is_distortion_keyword(item->value.text);
+}
+
+// Read and set aside: gravelsim runs no distortion analysis (.disto is ignored too).
+bool skip_distortion_input(CardReader& reader, const netlist::Item& keyword, bool spice_suffixes) {
+    bool ok = true;
+    for (int i = 0; i < 2 && is_plain_value(reader.peek()); ++i) ok = reader.next_number("DISTOF value", spice_suffixes).has_value() && ok;
+    reader.context().diags().warning(
+        keyword.loc, fmt::format("{}: {} (an input of ngspice's .disto analysis, which gravelsim does not run) is "
+                                 "ignored",
+                                 reader.name(), to_lower(keyword.value.text)));
+    return ok;
+}
+
 // A bare function name (`SIN 0 1 1K`, ngspice's form without parentheses)
 // takes the plain values after it, up to a keyword or an assignment.
 FunctionText bare_function(CardReader& reader, const netlist::Item& name) {
@@ -79,7 +99,9 @@ FunctionText bare_function(CardReader& reader, const netlist::Item& name) {
     while (const netlist::Item* next = reader.peek()) {
         if (next->kind != netlist::Item::Kind::value) break;
         const std::string& word = next->value.text;
-        if (!next->value.braced && (iequals(word, "dc") || iequals(word, "ac") || is_source_function(word))) break;
+        if (!next->value.braced && (iequals(word, "dc") || iequals(word, "ac") || is_source_function(word) ||
+                                    is_distortion_keyword(word)))
+            break;
         f.args.push_back(next->value);
         reader.next();
     }
@@ -120,6 +142,12 @@ std::optional<SourceSpec> read_source_spec(CardReader& reader, bool spice_suffix
             take_function(bare_function(reader, *item));
             continue;
         }
+        if (item->kind == netlist::Item::Kind::value && !item->value.braced &&
+            is_distortion_keyword(item->value.text)) {
+            reader.next();
+            ok = skip_distortion_input(reader, *item, spice_suffixes) && ok;
+            continue;
+        }
         if (reader.accept_keyword("dc")) {
             auto v = reader.next_number("DC value", spice_suffixes);
             if (v) { spec.dc = *v; have_dc = true; }
@@ -133,7 +161,8 @@ std::optional<SourceSpec> read_source_spec(CardReader& reader, bool spice_suffix
             const netlist::Item* next = reader.peek();
             // An AC phase is the next plain value, if it is not a keyword or function.
             if (next != nullptr && next->kind == netlist::Item::Kind::value && !iequals(next->value.text, "dc") &&
-                !iequals(next->value.text, "ac") && !is_source_function(next->value.text)) {
+                !iequals(next->value.text, "ac") && !is_source_function(next->value.text) &&
+                !is_distortion_keyword(next->value.text)) {
                 auto phase = reader.next_number("AC phase", spice_suffixes);
                 if (phase) spec.ac_phase_degrees = *phase;
                 else ok = false;

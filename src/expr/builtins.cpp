@@ -66,6 +66,7 @@ void at_zero_and_one(double x, double, double* g) {
 void at_tie(double a, double b, double* g) { g[0] = a - b; }
 // Zero at every integer, where floor, ceil and int step.
 void at_integers(double x, double, double* g) { g[0] = std::sin(std::numbers::pi * x); }
+void at_half_integers(double x, double, double* g) { g[0] = std::cos(std::numbers::pi * x); }
 
 // Lambdas rather than &std::sin: taking the address of standard library functions is unspecified.
 constexpr std::array kBuiltins{
@@ -78,6 +79,16 @@ constexpr std::array kBuiltins{
             [](double x, double) { return -1.0 / std::sqrt(1.0 - x * x); }},
     Builtin{"atan", [](double x) { return std::atan(x); }, nullptr, [](double x, double) { return 1.0 / (1.0 + x * x); }},
     Builtin{"atan2", nullptr, [](double y, double x) { return std::atan2(y, x); }, nullptr, atan2_slopes},
+    // ngspice's .param spelling of atan.
+    Builtin{"arctan", [](double x) { return std::atan(x); }, nullptr,
+            [](double x, double) { return 1.0 / (1.0 + x * x); }},
+    Builtin{"asinh", [](double x) { return std::asinh(x); }, nullptr,
+            [](double x, double) { return 1.0 / std::sqrt(x * x + 1.0); }},
+    Builtin{"acosh", [](double x) { return std::acosh(x); }, nullptr,
+            [](double x, double) { return 1.0 / std::sqrt(x * x - 1.0); }},
+    Builtin{"atanh", [](double x) { return std::atanh(x); }, nullptr,
+            [](double x, double) { return 1.0 / (1.0 - x * x); }},
+    Builtin{"sqr", [](double x) { return x * x; }, nullptr, [](double x, double) { return 2.0 * x; }},
     Builtin{"sinh", [](double x) { return std::sinh(x); }, nullptr, [](double x, double) { return std::cosh(x); }},
     Builtin{"cosh", [](double x) { return std::cosh(x); }, nullptr, [](double x, double) { return std::sinh(x); }},
     Builtin{"tanh", [](double x) { return std::tanh(x); }, nullptr, [](double, double f) { return 1.0 - f * f; }},
@@ -97,6 +108,10 @@ constexpr std::array kBuiltins{
     Builtin{"floor", [](double x) { return std::floor(x); }, nullptr, zero_slope, nullptr, 1, at_integers, true},
     Builtin{"ceil", [](double x) { return std::ceil(x); }, nullptr, zero_slope, nullptr, 1, at_integers, true},
     Builtin{"int", [](double x) { return std::trunc(x); }, nullptr, zero_slope, nullptr, 1, at_integers, true},
+    // ngspice's nint: the nearest integer, halves to the even one (IEEE's
+    // default rounding). It steps half-way between integers.
+    Builtin{"nint", [](double x) { return std::nearbyint(x); }, nullptr, zero_slope, nullptr, 1, at_half_integers,
+            true},
     Builtin{"sgn", sign_of, nullptr, zero_slope, nullptr, 1, at_zero, true},
     Builtin{"u", step_of, nullptr, zero_slope, nullptr, 1, at_zero, true},
     // d(uramp) = u, with ngspice's u(0) = 1/2.

@@ -246,6 +246,11 @@ bool Compiler::emit_call(const Node& node) {
         return false;
     }
     const detail::Builtin& builtin = detail::builtins()[*id];
+    // ngspice reads max(x) and min(x) of one argument as x (its own
+    // examples write max(f(...)) of a single .func call).
+    const bool one_sided_extremum = node.children.size() == 1 &&
+                                    (iequals(builtin.name, "max") || iequals(builtin.name, "min"));
+    if (one_sided_extremum) return emit_children(node);
     if (node.children.size() != static_cast<std::size_t>(builtin.arity())) {
         diags_.error(name_loc(node), fmt::format("function '{}' takes {} argument{}, got {}", node.text,
                                                  builtin.arity(), builtin.arity() == 1 ? "" : "s",

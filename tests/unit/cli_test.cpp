@@ -78,7 +78,7 @@ constexpr const char* singular_netlist =
 constexpr const char* bad_netlist =
     "Two mistakes\n"
     "V1 a 0 1\n"
-    "R1 a b 0\n"
+    "C1 a b 0\n"
     "X1 a b quartr\n"
     ".tran 1u 1m\n"
     ".end\n";
@@ -158,8 +158,8 @@ TEST_F(CliTest, BadInput_ReportsEveryErrorCompilerStyleAndExitsTwo) {
     EXPECT_EQ(o.exit_code, 2);
     EXPECT_EQ(o.out, "");
     const std::string path = netlist.string();
-    EXPECT_NE(o.err.find(path + ":3:1: error: r1: resistance must not be zero\n"
-                                "    3 | R1 a b 0\n"
+    EXPECT_NE(o.err.find(path + ":3:1: error: c1: capacitance must not be zero\n"
+                                "    3 | C1 a b 0\n"
                                 "      | ^~\n"),
               std::string::npos)
         << o.err;
@@ -274,7 +274,7 @@ TEST_F(CliTest, Check_ReportsErrorsWithExitTwo) {
     auto netlist = write("bad.cir", bad_netlist);
     Outcome o = run({"check", netlist.string()});
     EXPECT_EQ(o.exit_code, 2);
-    EXPECT_NE(o.err.find(netlist.string() + ":3:1: error: r1: resistance must not be zero"), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find(netlist.string() + ":3:1: error: c1: capacitance must not be zero"), std::string::npos) << o.err;
 }
 
 TEST_F(CliTest, Check_AcceptsParamOverrides) {

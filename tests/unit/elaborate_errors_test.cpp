@@ -139,25 +139,27 @@ TEST(ElementErrors, MissingValues_NameTheQuantity) {
     EXPECT_TRUE(error_at(*e, "I1: missing AC magnitude", 10, 1));
 }
 
-TEST(ElementErrors, ZeroResistanceCapacitanceInductance_AreRejected) {
+TEST(ElementErrors, ZeroCapacitanceInductance_AreRejected_ZeroResistanceIsNgspicesMilliohm) {
     auto e = elaborate_text("t\nR1 a 0 0\nC1 a 0 {0}\nL1 a 0 0m\nR2 a 0 1\n.tran 1u 1m\n");
-    EXPECT_TRUE(error_at(*e, "r1: resistance must not be zero", 2, 1));
+    EXPECT_TRUE(warning_at(*e, "r1: a zero resistance is taken as 1 mOhm, as ngspice 39 does (a 0 V source is an "
+                               "ideal short)",
+                           2, 1));
     EXPECT_TRUE(error_at(*e, "c1: capacitance must not be zero", 3, 1));
     EXPECT_TRUE(error_at(*e, "l1: inductance must not be zero", 4, 1));
-    EXPECT_EQ(e->diags.error_count(), 3u) << e->messages();
+    EXPECT_EQ(e->diags.error_count(), 2u) << e->messages();
 }
 
 TEST(ElementErrors, ZeroValueFromInstanceParameter_NamesTheInstancePath) {
     // Only the second instance is wrong; the message must say which one.
     auto e = elaborate_text(
         "t\n"
-        ".subckt damp a params: r=1\n"
-        "R1 a 0 {r}\n"
+        ".subckt mass a params: c=1\n"
+        "C1 a 0 {c}\n"
         ".ends\n"
-        "X1 n1 damp\n"
-        "X2 n2 damp r=0\n"
+        "X1 n1 mass\n"
+        "X2 n2 mass c=0\n"
         ".tran 1u 1m\n");
-    EXPECT_TRUE(error_at(*e, "x2.r1: resistance must not be zero", 3, 1));
+    EXPECT_TRUE(error_at(*e, "x2.c1: capacitance must not be zero", 3, 1));
     EXPECT_EQ(e->diags.error_count(), 1u) << e->messages();
 }
 
@@ -668,7 +670,7 @@ TEST(TopologyErrors, VoltageSourceAndInductorLoopUnderUic_IsAccepted) {
 TEST(Reporting, EveryProblemIsReportedInOnePass) {
     auto e = elaborate_text(
         "t\n"
-        "R1 a 0 0\n"
+        "C1 a 0 0\n"
         "Q1 a 0\n"
         "V1 a 0 SINE(1)\n"
         ".tran 0 1m\n"

@@ -159,6 +159,22 @@ TEST(ExprEval, Builtins_MatchTheMathLibrary) {
     EXPECT_EQ(eval("sgn(2.5)"), 1.0);
 }
 
+// ngspice's further functions: the inverse hyperbolics (its B sources and
+// .param), nint rounding halves to even, sqr and arctan (.param), and max/min
+// of a single argument, which ngspice's examples write around a .func call.
+TEST(ExprEval, NgspiceExtraFunctions_MatchTheirDefinitions) {
+    EXPECT_DOUBLE_EQ(eval("asinh(1)"), std::log(1.0 + std::sqrt(2.0)));
+    EXPECT_DOUBLE_EQ(eval("acosh(2)"), std::log(2.0 + std::sqrt(3.0)));
+    EXPECT_DOUBLE_EQ(eval("atanh(0.5)"), 0.5 * std::log(3.0));
+    EXPECT_EQ(eval("nint(2.5)"), 2.0);
+    EXPECT_EQ(eval("nint(3.5)"), 4.0);
+    EXPECT_EQ(eval("nint(-1.6)"), -2.0);
+    EXPECT_EQ(eval("sqr(-3)"), 9.0);
+    EXPECT_DOUBLE_EQ(eval("arctan(1)"), std::numbers::pi / 4);
+    EXPECT_EQ(eval("max(7)"), 7.0);
+    EXPECT_EQ(eval("min(-2)"), -2.0);
+}
+
 TEST(ExprEval, BuiltinsAndPi_AreCaseInsensitive) {
     EXPECT_DOUBLE_EQ(eval("SIN(PI/2)"), 1.0);
     EXPECT_EQ(eval("Max(1, 2)"), 2.0);
@@ -208,8 +224,8 @@ TEST(ExprEval, UnknownFunction_SuggestsBuiltin) {
 }
 
 TEST(ExprEval, WrongArgumentCount_IsReported) {
-    auto o = eval_failing("max(1)");
-    EXPECT_EQ(o.diags.entries()[0].message, "function 'max' takes 2 arguments, got 1");
+    auto o = eval_failing("max(1, 2, 3)");
+    EXPECT_EQ(o.diags.entries()[0].message, "function 'max' takes 2 arguments, got 3");
     EXPECT_EQ(o.diags.entries()[0].loc.col, col(0));
     o = eval_failing("1 + sin(1, 2)");
     EXPECT_EQ(o.diags.entries()[0].message, "function 'sin' takes 1 argument, got 2");
@@ -219,12 +235,12 @@ TEST(ExprEval, WrongArgumentCount_IsReported) {
 }
 
 TEST(ExprEval, EveryNameError_IsReportedInOnePass) {
-    auto o = eval_failing("kff + sine(zz) + max(1) + mas");
+    auto o = eval_failing("kff + sine(zz) + atan2(1) + mas");
     EXPECT_EQ(o.diags.error_count(), 5u);
     EXPECT_TRUE(o.diags.contains("unknown parameter 'kff'"));
     EXPECT_TRUE(o.diags.contains("unknown function 'sine'"));
     EXPECT_TRUE(o.diags.contains("unknown parameter 'zz'"));
-    EXPECT_TRUE(o.diags.contains("function 'max' takes 2 arguments, got 1"));
+    EXPECT_TRUE(o.diags.contains("function 'atan2' takes 2 arguments, got 1"));
     EXPECT_TRUE(o.diags.contains("unknown parameter 'mas' (did you mean 'mass'?)"));
 }
 

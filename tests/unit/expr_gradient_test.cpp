@@ -60,6 +60,13 @@ TEST(ExprGradient, SmoothFunctions_MatchTheirDerivatives) {
     EXPECT_NEAR(e.db, 3 * std::sin(a) * std::exp(b) - a / (b * b) + a / (a * a + b * b) + a * sech2, 1e-14);
 }
 
+TEST(ExprGradient, InverseHyperbolicsAndSquare_MatchTheirDerivatives) {
+    const double a = 0.4, b = 1.7;
+    Evaluated e = run("asinh(a) + atanh(a) + acosh(b) + sqr(a*b)", a, b);
+    EXPECT_NEAR(e.da, 1 / std::sqrt(a * a + 1) + 1 / (1 - a * a) + 2 * a * b * b, 1e-14);
+    EXPECT_NEAR(e.db, 1 / std::sqrt(b * b - 1) + 2 * a * a * b, 1e-14);
+}
+
 TEST(ExprGradient, PowerWithVariableExponent_HasBothPartials) {
     const double a = 1.7, b = 2.4;
     Evaluated e = run("a**b", a, b);

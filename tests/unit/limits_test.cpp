@@ -107,7 +107,6 @@ TEST(PhysicalRanges, MechanicalValuesOutsideTheirRange_AreErrors) {
 }
 
 TEST(PhysicalRanges, ElectricalValuesThatCannotBeZero_AreErrors) {
-    EXPECT_TRUE(error_at(*elaborate_text("t\nR1 a 0 0\n"), "r1: resistance must not be zero", 2, 1));
     EXPECT_TRUE(error_at(*elaborate_text("t\nC1 a 0 {1-1}\n"), "c1: capacitance must not be zero", 2, 1));
     EXPECT_TRUE(error_at(*elaborate_text("t\nL1 a 0 0\n"), "l1: inductance must not be zero", 2, 1));
 }
