@@ -15,7 +15,7 @@ namespace {
 // ngspice cards that change nothing gravelsim computes.
 
 bool is_ignored_card(const std::string& command) {
-    static const char* ignored[] = {"save", "temp", "plot", "width", "probe", "global",
+    static const char* ignored[] = {"save", "plot", "width", "probe", "global",
                                     "csparam", "title", "four", "disto", "noise", "sens", "pz", "tf"};
     for (const char* c : ignored)
         if (command == c) return true;
@@ -23,7 +23,7 @@ bool is_ignored_card(const std::string& command) {
 }
 
 bool is_known_card(const std::string& command) {
-    static const char* known[] = {"param", "func", "tran", "options", "option", "opt", "ic", "nodeset", "print", "op", "road", "ac", "modes", "meas", "measure", "step", "model"};
+    static const char* known[] = {"param", "func", "tran", "options", "option", "opt", "ic", "nodeset", "print", "op", "road", "ac", "modes", "meas", "measure", "step", "model", "temp"};
     for (const char* c : known)
         if (command == c) return true;
     return is_ignored_card(command);
@@ -41,6 +41,7 @@ void Elaborator::read_timing(const netlist::Scope& top) {
         if (card != nullptr && card->command == "tran") read_tran(*card);
         if (card != nullptr && (card->command == "options" || card->command == "option" || card->command == "opt"))
             read_seed(*card);
+        if (card != nullptr && card->command == "temp") read_temperature_card(*card);
     }
     if (circuit_->analysis.tran) timing_ = TranTiming{circuit_->analysis.tran->tstep, circuit_->analysis.tran->tstop};
 }
@@ -333,9 +334,25 @@ void Elaborator::read_ac(const netlist::DotCard& card) {
     circuit_->analysis.ac = ac;
 }
 
-// The noise sources' seed comes before the elements that draw from it.
+// `.temp T`: ngspice runs once per temperature listed; gravelsim at the first.
+void Elaborator::read_temperature_card(const netlist::DotCard& card) {
+    if (card.items.empty() || card.items[0].kind != netlist::Item::Kind::value) {
+        diags_.error(card.loc, "expected .temp T (the circuit temperature in C)");
+        return;
+    }
+    if (auto v = evaluate_value(card.items[0].value, globals_, diags_)) temperature_ = *v;
+    if (card.items.size() > 1)
+        diags_.warning(card.items[1].loc, "gravelsim runs at the first temperature of .temp; the others are ignored");
+}
+
+// The noise sources' seed and the temperatures come before the elements that use them.
 void Elaborator::read_seed(const netlist::DotCard& card) {
     for (const auto& item : card.items) {
+        if (item.kind == netlist::Item::Kind::assignment && (iequals(item.name, "temp") || iequals(item.name, "tnom"))) {
+            if (auto v = evaluate_value(item.value, globals_, diags_))
+                (iequals(item.name, "temp") ? temperature_ : nominal_temperature_) = *v;
+            continue;
+        }
         if (item.kind != netlist::Item::Kind::assignment || to_lower(item.name) != "seed") continue;
         auto v = evaluate_value(item.value, globals_, diags_);
         if (!v) continue;
@@ -364,7 +381,7 @@ void Elaborator::read_options(const netlist::DotCard& card) {
             else diags_.error(item.value.loc, fmt::format("solver must be dense, klu or auto, not '{}'", item.value.text));
             continue;
         }
-        if (key == "seed") continue;  // read_seed, before the elements
+        if (key == "seed" || key == "temp" || key == "tnom") continue;  // read_seed, before the elements
         if (key == "wavelength") {
             auto v = evaluate_value(item.value, globals_, diags_, false, "m");
             if (v && *v > 0) wavelength_ = *v;

@@ -42,6 +42,8 @@ public:
     Diagnostics& diags() override { return diags_; }
     [[nodiscard]] const TranTiming& timing() const override { return timing_; }
     [[nodiscard]] std::uint64_t noise_seed() const override { return noise_seed_; }
+    [[nodiscard]] double circuit_temperature() const override { return temperature_; }
+    [[nodiscard]] double nominal_temperature() const override { return nominal_temperature_; }
     WaveformPtr external_or(const std::string& qualified_name, WaveformPtr written) override;
 
 private:
@@ -78,6 +80,7 @@ private:
                               const std::vector<netlist::Value>& args);
     void read_options(const netlist::DotCard& card);
     void read_seed(const netlist::DotCard& card);
+    void read_temperature_card(const netlist::DotCard& card);
     void check_output_rows();
     void check_ac_rows();
     void read_initial_conditions(const netlist::DotCard& card);
@@ -97,6 +100,8 @@ private:
     ParamScope globals_;
     TranTiming timing_;
     std::uint64_t noise_seed_ = 1;
+    double temperature_ = 27.0;
+    double nominal_temperature_ = 27.0;
     Frame* frame_ = nullptr;
     std::vector<const netlist::SubcktDef*> active_;  // instance stack, for recursion detection
     std::vector<bool> override_used_;

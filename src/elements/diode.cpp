@@ -230,6 +230,12 @@ std::unique_ptr<Element> build_diode(CardReader& reader) {
                                                                    "operating point) is ignored",
                                                                    reader.name()));
     }
+    if (reader.context().circuit_temperature() != reader.context().nominal_temperature()) {
+        reader.context().diags().warning(
+            reader.loc(), fmt::format("{}: the diode is evaluated at TNOM; the circuit temperature {:g} C (.options "
+                                      "temp= or .temp) changes only resistors, capacitors and inductors",
+                                      reader.name(), reader.context().circuit_temperature()));
+    }
     const double scale = area.value_or(1.0);
     DiodeParameters p{model->get("IS") * scale, model->get("N"),  model->get("RS") / scale,
                       model->get("CJO") * scale, model->get("VJ"), model->get("M"),

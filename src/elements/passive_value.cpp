@@ -8,8 +8,6 @@
 namespace gravelsim::elements {
 namespace {
 
-// The run's temperature: ngspice's default circuit temperature, 27 C.
-constexpr double circuit_temperature = 27.0;
 
 struct KindTraits {
     const char* quantity;       // "resistance"
@@ -71,9 +69,12 @@ std::optional<double> temperature_factor(CardReader& reader, PassiveKind kind, c
     ok = reader.option_into("dtemp", dtemp) && ok;
     ok = reader.option_into("temp", temp) && ok;
     if (!ok) return std::nullopt;
-    // TEMP= is the instance's temperature; DTEMP= is relative to the circuit's.
-    const double temperature = temp.value_or(circuit_temperature + dtemp);
-    const double dt = temperature - from_model("TNOM", circuit_temperature);
+    // TEMP= is the instance's temperature; DTEMP= is relative to the circuit's
+    // (.options temp=); a model's TNOM defaults to .options tnom=.
+    const double temperature = temp.value_or(reader.context().circuit_temperature() + dtemp);
+    const double tnom = model != nullptr && model->was_given("TNOM") ? model->get("TNOM")
+                                                                      : reader.context().nominal_temperature();
+    const double dt = temperature - tnom;
     const double tce = kind == PassiveKind::resistor ? from_model("TCE", 0.0) : 0.0;
     if (tce != 0.0) return std::pow(1.01, tce * dt);
     return 1.0 + tc1 * dt + tc2 * dt * dt;

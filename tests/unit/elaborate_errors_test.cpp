@@ -601,11 +601,19 @@ TEST(ControlCardErrors, UnknownCard_SuggestsTheClosest) {
 }
 
 TEST(ControlCardErrors, IgnoredNgspiceCards_AreWarnings) {
-    auto e = elaborate_text("t\nR1 a 0 1\n.save v(a)\n.temp 27\n.width out=80\n.tran 1u 1m\n");
+    auto e = elaborate_text("t\nR1 a 0 1\n.save v(a)\n.four 1k v(a)\n.width out=80\n.tran 1u 1m\n");
     EXPECT_TRUE(warning_at(*e, "'.save' is not used by gravelsim; ignored", 3, 1));
-    EXPECT_TRUE(warning_at(*e, "'.temp' is not used by gravelsim; ignored", 4, 1));
+    EXPECT_TRUE(warning_at(*e, "'.four' is not used by gravelsim; ignored", 4, 1));
     EXPECT_TRUE(warning_at(*e, "'.width' is not used by gravelsim; ignored", 5, 1));
     EXPECT_FALSE(e->diags.has_errors()) << e->messages();
+}
+
+TEST(ControlCardErrors, TempCard_TakesTheFirstTemperatureAndNeedsOne) {
+    auto e = elaborate_text("t\nR1 a 0 1\n.temp 50 75\n.tran 1u 1m\n");
+    EXPECT_TRUE(warning_at(*e, "gravelsim runs at the first temperature of .temp; the others are ignored", 3, 10));
+    EXPECT_FALSE(e->diags.has_errors()) << e->messages();
+    EXPECT_TRUE(error_at(*elaborate_text("t\nR1 a 0 1\n.temp\n.tran 1u 1m\n"),
+                         "expected .temp T (the circuit temperature in C)", 3, 1));
 }
 
 // ------------------------------------------------------------------ topology

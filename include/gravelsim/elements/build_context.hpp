@@ -44,6 +44,10 @@ public:
     [[nodiscard]] virtual const TranTiming& timing() const = 0;
     // `.options seed=`, read before the elements (1 if not given).
     [[nodiscard]] virtual std::uint64_t noise_seed() const = 0;
+    // The circuit's temperature and the models' default TNOM, in C:
+    // `.options temp= tnom=` or `.temp T` (ngspice's 27 C by default).
+    [[nodiscard]] virtual double circuit_temperature() const = 0;
+    [[nodiscard]] virtual double nominal_temperature() const = 0;
     // The time function of independent source `qualified_name`: `written`,
     // or the external signal bound to that name (an FMU input), which then
     // takes written's value at t = 0 as its start value.
