@@ -19,11 +19,12 @@ using namespace waveform_args;
 constexpr double two_pi = 2.0 * std::numbers::pi;
 
 // EXP(V1 V2 TD1 TAU1 TD2 TAU2): V1 until TD1, then a rise towards V2 with
-// TAU1, and from TD2 on a fall back towards V1 with TAU2 added to it.
+// TAU1, and from TD2 on a fall back towards V1 with TAU2 added to it. As in
+// ngspice, a TD1, TAU1 or TAU2 that is absent or 0 is TSTEP, a TD2 TD1 + TSTEP.
 class ExpWaveform final : public Waveform {
 public:
     ExpWaveform(const std::vector<double>& args, const TranTiming& timing)
-        : args_(args), v1_(args[0]), v2_(args[1]), td1_(arg_or(args, 2, 0.0)),
+        : args_(args), v1_(args[0]), v2_(args[1]), td1_(nonzero_arg_or(args, 2, timing.tstep)),
           tau1_(nonzero_arg_or(args, 3, timing.tstep)), td2_(nonzero_arg_or(args, 4, td1_ + timing.tstep)),
           tau2_(nonzero_arg_or(args, 5, timing.tstep)) {}
 
