@@ -153,6 +153,17 @@ void Parser::element_card(FileContext& ctx, const Token& first) {
     scope().statements.emplace_back(std::move(card));
 }
 
+namespace {
+
+bool is_unread_card(std::string_view command) {
+    for (const char* c : {"save", "plot", "width", "probe", "global", "csparam", "title", "four", "disto", "noise",
+                          "sens", "pz", "tf"})
+        if (command == c) return true;
+    return false;
+}
+
+}  // namespace
+
 Parser::Flow Parser::dot_card(FileContext& ctx, const Token& first, bool lexed_ok) {
     const std::string command = to_lower(first.text.substr(1));
     if (command.empty()) {
@@ -187,6 +198,9 @@ Parser::Flow Parser::dot_card(FileContext& ctx, const Token& first, bool lexed_o
         bool param_like = command == "param" || command == "func";
         std::vector<Item>& items = card_items(card.items);
         ctx.grouper.group(1, param_like ? RhsRule::param : RhsRule::adjacent, items);
+        // Cards gravelsim only warns about keep no items: their contents (Xyce's
+        // nested-brace expressions on .four) are never read, so never checked.
+        if (is_unread_card(command)) items.clear();
         finish_items(items);
         if (!building()) return Flow::next;
         card.loc = first.loc;

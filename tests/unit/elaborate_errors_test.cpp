@@ -601,7 +601,8 @@ TEST(ControlCardErrors, UnknownCard_SuggestsTheClosest) {
 }
 
 TEST(ControlCardErrors, IgnoredNgspiceCards_AreWarnings) {
-    auto e = elaborate_text("t\nR1 a 0 1\n.save v(a)\n.four 1k v(a)\n.width out=80\n.tran 1u 1m\n");
+    // Their contents are never read, so Xyce's nested braces on .four are no error either.
+    auto e = elaborate_text("t\nR1 a 0 1\n.save v(a)\n.four 1k {{w(r1)}-1}\n.width out=80\n.tran 1u 1m\n");
     EXPECT_TRUE(warning_at(*e, "'.save' is not used by gravelsim; ignored", 3, 1));
     EXPECT_TRUE(warning_at(*e, "'.four' is not used by gravelsim; ignored", 4, 1));
     EXPECT_TRUE(warning_at(*e, "'.width' is not used by gravelsim; ignored", 5, 1));
