@@ -23,6 +23,7 @@ struct Coupled {
     SourceLoc loc;     // where the K card names it
     Unknown branch = ground;
     double inductance = 0.0;
+    std::optional<double> initial_current;  // its IC= (under UIC)
 };
 
 class MutualInductance final : public Element {
@@ -57,9 +58,14 @@ public:
             e->stamp(s);
             for (const auto& entry : s.c_entries())
                 if (entry.row == c.branch && entry.col == c.branch) c.inductance = -entry.value;
+            // Its IC= likewise, from the flux it adds to a zero start (-L ic).
+            const auto rows = static_cast<std::size_t>(c.branch) + 1;
+            std::vector<double> zero(rows, 0.0), flux(rows, 0.0);
+            e->add_initial_charge(zero, flux);
+            if (flux.back() != 0.0 && c.inductance != 0.0) c.initial_current = -flux.back() / c.inductance;
         }
         resolved_ = ok;
-        if (ok && first_in(circuit)) check_positive_definite(circuit, diags);
+        if (last_in(circuit)) check_positive_definite(circuit, diags);
     }
 
     void stamp(Stamper& s) const override {
@@ -72,15 +78,35 @@ public:
         }
     }
 
+    // Under UIC the coupled inductors start at their IC= currents (ngspice's
+    // states), so each flux is L i + sum of M i over its partners: the
+    // partners' part of it is added here, each inductor adds its own.
+    void add_initial_charge(std::span<const double> x0, std::span<double> charge) const override {
+        if (!resolved_) return;
+        for (std::size_t i = 0; i < inductors_.size(); ++i) {
+            for (std::size_t j = 0; j < inductors_.size(); ++j) {
+                const auto& partner = inductors_[j];
+                if (i == j || !partner.initial_current) continue;
+                const auto column = static_cast<std::size_t>(partner.branch);
+                charge[static_cast<std::size_t>(inductors_[i].branch)] -=
+                    mutual(i, j) * (*partner.initial_current - x0[column]);
+            }
+        }
+    }
+
 private:
     [[nodiscard]] double mutual(std::size_t i, std::size_t j) const {
         return k_ * std::sqrt(std::abs(inductors_[i].inductance * inductors_[j].inductance));
     }
 
-    bool first_in(const Circuit& circuit) const {
+    // The check runs once, in the last K card to be resolved (elements are
+    // resolved in order), when every card's couplings are known: the first
+    // card had checked the matrix before the later ones had read theirs.
+    bool last_in(const Circuit& circuit) const {
+        const Element* last = nullptr;
         for (const auto& e : circuit.elements())
-            if (dynamic_cast<const MutualInductance*>(e.get()) != nullptr) return e.get() == this;
-        return false;
+            if (dynamic_cast<const MutualInductance*>(e.get()) != nullptr) last = e.get();
+        return last == this;
     }
 
     // Every K card's couplings at once: a set of inductors whose matrix is
@@ -105,6 +131,7 @@ private:
                     pairs.emplace_back(index_of(k->inductors_[i]), index_of(k->inductors_[j]), k->mutual(i, j));
         }
         const auto n = static_cast<Eigen::Index>(branches.size());
+        if (n == 0) return;  // no card resolved: each has said why
         Eigen::MatrixXd l = Eigen::MatrixXd::Zero(n, n);
         for (Eigen::Index i = 0; i < n; ++i) l(i, i) = self[static_cast<std::size_t>(i)];
         for (const auto& [i, j, m] : pairs) {
