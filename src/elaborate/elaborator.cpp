@@ -83,7 +83,8 @@ void Elaborator::read_parameters(const netlist::Scope& scope, ParamScope& params
         const auto* card = std::get_if<netlist::DotCard>(&statement);
         if (card == nullptr || card->command != "param") continue;
         for (const auto& item : card->items) {
-            if (item.kind != netlist::Item::Kind::assignment || item.key_is_call) {
+            if (item.kind == netlist::Item::Kind::assignment && item.key_is_call) continue;  // read_functions
+            if (item.kind != netlist::Item::Kind::assignment) {
                 diags_.error(item.loc, "expected NAME=VALUE on a .param card");
                 continue;
             }
@@ -115,7 +116,14 @@ void Elaborator::read_parameters(const netlist::Scope& scope, ParamScope& params
 void Elaborator::read_functions(const netlist::Scope& scope, ParamScope& params) {
     for (const auto& statement : scope.statements) {
         const auto* card = std::get_if<netlist::DotCard>(&statement);
-        if (card == nullptr || card->command != "func") continue;
+        if (card == nullptr) continue;
+        // ngspice (and HSPICE, Xyce) also define a function on a .param card: .param f(x)={2*x}.
+        if (card->command == "param") {
+            for (const auto& item : card->items)
+                if (item.kind == netlist::Item::Kind::assignment && item.key_is_call) define_function(item, item.value, params);
+            continue;
+        }
+        if (card->command != "func") continue;
         const auto& items = card->items;
         // name(args)={body}, or name(args) {body}.
         const netlist::Item* head = items.empty() ? nullptr : &items[0];
@@ -131,29 +139,33 @@ void Elaborator::read_functions(const netlist::Scope& scope, ParamScope& params)
                          "expected '.func NAME(ARG, ...) {EXPRESSION}' (or NAME(ARG, ...)={EXPRESSION})");
             continue;
         }
-        expr::UserFunction f;
-        f.loc = head->name_loc;
-        bool ok = true;
-        for (const auto& arg : head->args) {
-            std::string name = to_lower(arg.text);
-            const bool identifier = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_');
-            if (!identifier || std::find(f.parameters.begin(), f.parameters.end(), name) != f.parameters.end()) {
-                diags_.error(arg.loc, identifier ? fmt::format(".func {}: argument '{}' is named twice", head->name, arg.text)
-                                                 : fmt::format(".func {}: '{}' is not an argument name", head->name,
-                                                               arg.text));
-                ok = false;
-            }
-            f.parameters.push_back(std::move(name));
-        }
-        const auto builtins = expr::builtin_function_names();
-        if (std::any_of(builtins.begin(), builtins.end(), [&](const std::string& b) { return iequals(b, head->name); })) {
-            diags_.error(head->name_loc, fmt::format(".func {}: a built-in function of that name exists", head->name));
+        define_function(*head, *body, params);
+    }
+}
+
+void Elaborator::define_function(const netlist::Item& head, const netlist::Value& body, ParamScope& params) {
+    expr::UserFunction f;
+    f.loc = head.name_loc;
+    bool ok = true;
+    for (const auto& arg : head.args) {
+        std::string name = to_lower(arg.text);
+        const bool identifier = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_');
+        if (!identifier || std::find(f.parameters.begin(), f.parameters.end(), name) != f.parameters.end()) {
+            diags_.error(arg.loc, identifier ? fmt::format(".func {}: argument '{}' is named twice", head.name, arg.text)
+                                             : fmt::format(".func {}: '{}' is not an argument name", head.name,
+                                                           arg.text));
             ok = false;
         }
-        f.body = expr::parse(body->text, body->loc, diags_);
-        if (!f.body || !ok) continue;
-        params.define_function(to_lower(head->name), std::move(f));
+        f.parameters.push_back(std::move(name));
     }
+    const auto builtins = expr::builtin_function_names();
+    if (std::any_of(builtins.begin(), builtins.end(), [&](const std::string& b) { return iequals(b, head.name); })) {
+        diags_.error(head.name_loc, fmt::format(".func {}: a built-in function of that name exists", head.name));
+        ok = false;
+    }
+    f.body = expr::parse(body.text, body.loc, diags_);
+    if (!f.body || !ok) return;
+    params.define_function(to_lower(head.name), std::move(f));
 }
 
 // Only top-level parameters: a subcircuit's own may be needed by some

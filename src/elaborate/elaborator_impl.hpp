@@ -80,6 +80,7 @@ private:
                               const std::vector<netlist::Value>& args);
     void read_options(const netlist::DotCard& card);
     void read_seed(const netlist::DotCard& card);
+    void define_function(const netlist::Item& head, const netlist::Value& body, ParamScope& params);
     void read_temperature_card(const netlist::DotCard& card);
     void check_output_rows();
     void check_ac_rows();

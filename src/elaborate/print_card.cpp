@@ -1,4 +1,6 @@
 // .print tran: the CSV columns, each bound to a probe on the flat circuit.
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "elaborator_impl.hpp"
@@ -14,8 +16,9 @@ public:
     ProbeFactory(Circuit& circuit, Diagnostics& diags) : circuit_(circuit), diags_(diags) {}
 
     static bool is_probe_name(std::string_view lower) {
-        return lower == "v" || lower == "i" || lower == "x" || lower == "a" || lower == "p" || lower == "e" ||
-               lower == "contact" || lower == "airtime";
+        // w() is Xyce's name for p(), an element's power.
+        return lower == "v" || lower == "i" || lower == "x" || lower == "a" || lower == "p" || lower == "w" ||
+               lower == "e" || lower == "contact" || lower == "airtime";
     }
     static std::vector<std::string> probe_names() { return {"v", "i", "x", "a", "p", "e", "contact", "airtime"}; }
 
@@ -38,7 +41,7 @@ public:
             diags_.error(loc, fmt::format("{}() takes one element name: {}(name)", function, function));
             return nullptr;
         }
-        std::string name = to_lower(args[0].first);
+        std::string name = hierarchical(to_lower(args[0].first));
         const Element* e = circuit_.find_element(name);
         if (e == nullptr) {
             diags_.error(args[0].second, fmt::format("unknown element '{}' in {}(){}", args[0].first, function,
@@ -53,13 +56,19 @@ public:
             return nullptr;
         }
         if (function == "i") return std::make_unique<CurrentProbe>(*e);
-        if (function == "p") return std::make_unique<PowerProbe>(*e);
+        if (function == "p" || function == "w") return std::make_unique<PowerProbe>(*e);
         return integral_of(std::make_unique<PowerProbe>(*e));
     }
 
 private:
+    // Xyce writes x1:r1 for the flattened x1.r1.
+    static std::string hierarchical(std::string name) {
+        std::replace(name.begin(), name.end(), ':', '.');
+        return name;
+    }
+
     std::optional<Unknown> find_node(const std::pair<std::string, SourceLoc>& written) {
-        std::string name = to_lower(written.first);
+        std::string name = hierarchical(to_lower(written.first));
         auto node = circuit_.find_node(name);
         if (!node) {
             diags_.error(written.second, fmt::format("unknown node '{}'{}", written.first,
@@ -171,6 +180,12 @@ void Elaborator::read_print(const netlist::DotCard& card) {
         // name={expression} or a bare {expression}.
         const netlist::Value& text = item.value;
         std::string header = item.kind == netlist::Item::Kind::assignment ? to_lower(item.name) : to_lower(text.text);
+        if (item.kind == netlist::Item::Kind::value && !text.braced && text.text.find(':') != std::string::npos) {
+            diags_.warning(item.loc, fmt::format("'{}' (Xyce's output of a device parameter) is not written by "
+                                                 "gravelsim; column skipped",
+                                                 text.text));
+            continue;
+        }
         if (item.kind == netlist::Item::Kind::value && !text.braced) {
             diags_.error(item.loc, fmt::format("'{}' is not a probe; write v(node), i(element), x(node), a(node), "
                                                "p(element), e(element) or name={{expression}}",
@@ -210,6 +225,12 @@ void Elaborator::read_print_ac(const netlist::DotCard& card) {
         if (item.kind == netlist::Item::Kind::value && item.value.braced) {
             diags_.warning(item.loc, fmt::format("the expression column {{{}}} of .print ac is not written: gravelsim's "
                                                  ".print ac takes probes (vm(), vp(), vdb(), vr(), vi(), im(), ...)",
+                                                 item.value.text));
+            continue;
+        }
+        if (item.kind == netlist::Item::Kind::value && item.value.text.find(':') != std::string::npos) {
+            diags_.warning(item.loc, fmt::format("'{}' (Xyce's output of a device parameter) is not written by "
+                                                 "gravelsim; column skipped",
                                                  item.value.text));
             continue;
         }

@@ -201,6 +201,10 @@ Parser::Flow Parser::dot_card(FileContext& ctx, const Token& first, bool lexed_o
         // Cards gravelsim only warns about keep no items: their contents (Xyce's
         // nested-brace expressions on .four) are never read, so never checked.
         if (is_unread_card(command)) items.clear();
+        // A .print of another analysis is only warned about: its columns too.
+        const bool other_print = command == "print" && !items.empty() && items[0].kind == Item::Kind::value &&
+                                 !iequals(items[0].value.text, "tran") && !iequals(items[0].value.text, "ac");
+        if (other_print) items.resize(1);
         finish_items(items);
         if (!building()) return Flow::next;
         card.loc = first.loc;

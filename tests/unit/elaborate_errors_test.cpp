@@ -720,6 +720,31 @@ TEST(PrintCard, All_IsEveryNodeVoltageAndBranchCurrentThenTheNamedColumns) {
     EXPECT_EQ(headers, (std::vector<std::string>{"v(1)", "v(2)", "i(v1)", "i(l1)", "v(1,2)"}));
 }
 
+// Xyce's spellings in .print: w() for p(), x1:r1 for the flattened x1.r1,
+// device parameters (R1:R) skipped with a warning; a .print of another
+// analysis is ignored with whatever it lists ({r1:r} is no syntax here).
+TEST(PrintCard, XyceSpellings_AreReadOrSkippedWithAWarning) {
+    auto e = test_support::elaborate_text(
+        "t\n.subckt s a\nR1 a m 1k\nR2 m 0 1k\n.ends\nV1 1 0 1\nX1 1 s\n.tran 1u 10u\n"
+        ".print tran w(v1) i(x1:r1) v(x1:m) R1:R\n.print dc v(1) {r1:r}\n");
+    ASSERT_FALSE(e->diags.has_errors()) << e->messages();
+    std::vector<std::string> headers;
+    for (const auto& c : e->circuit->outputs) headers.push_back(c.header);
+    EXPECT_EQ(headers, (std::vector<std::string>{"w(v1)", "i(x1:r1)", "v(x1:m)"}));
+    EXPECT_TRUE(warning_at(*e, "'R1:R' (Xyce's output of a device parameter) is not written by gravelsim; column skipped",
+                           9, 36));
+    EXPECT_TRUE(warning_at(*e, "only '.print tran ...' and '.print ac ...' are used by gravelsim; this .print is ignored",
+                           10, 1));
+}
+
+TEST(UserFunctions, ParamCardForm_DefinesAFunction) {
+    auto e = test_support::elaborate_text("t\n.param dbl(x)={2*x} r0=3\nV1 1 0 {dbl(r0)}\nR1 1 0 1\n.op\n");
+    ASSERT_FALSE(e->diags.has_errors()) << e->messages();
+    MnaSystem system(*e->circuit);
+    const std::vector<double> x = solve_operating_point(system, {}, 0.0);
+    EXPECT_DOUBLE_EQ(x[static_cast<std::size_t>(*e->circuit->find_node("1"))], 6.0);
+}
+
 TEST(UserFunctions, BothCardForms_AndSubcircuitScope_Evaluate) {
     auto e = test_support::elaborate_text(
         "t\n"
