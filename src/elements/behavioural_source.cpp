@@ -421,6 +421,19 @@ std::unique_ptr<LoadBatch> BehaviouralSource::make_batch(std::span<const Nonline
 
 namespace {
 
+std::unique_ptr<Element> make_tree_source(CardReader& reader, Unknown a, Unknown b, const expr::Node& tree,
+                                          BehaviouralSource::Output output, const char* kind) {
+    std::vector<Slot> slots;
+    ProbeBinder binder(reader, slots);
+    auto program = expr::compile(tree, binder, reader.context().diags());
+    if (!program) return nullptr;
+    std::string name = reader.context().qualified(reader.name());
+    Unknown branch = ground;
+    if (output == BehaviouralSource::Output::voltage) branch = reader.context().circuit().add_branch("i(" + name + ")");
+    return std::make_unique<BehaviouralSource>(std::move(name), reader.loc(), output, a, b, branch,
+                                               std::move(*program), std::move(slots), kind);
+}
+
 std::unique_ptr<Element> make_expression_source(CardReader& reader, Unknown a, Unknown b, const netlist::Value& text,
                                                 BehaviouralSource::Output output, const char* kind,
                                                 double multiplier = 1.0) {
@@ -431,18 +444,16 @@ std::unique_ptr<Element> make_expression_source(CardReader& reader, Unknown a, U
         auto m = std::make_shared<expr::Node>(expr::Node{expr::Node::Kind::number, text.loc, multiplier, "", "", {}});
         tree = std::make_shared<expr::Node>(expr::Node{expr::Node::Kind::binary, text.loc, 0, "*", "", {tree, m}});
     }
-    std::vector<Slot> slots;
-    ProbeBinder binder(reader, slots);
-    auto program = expr::compile(*tree, binder, reader.context().diags());
-    if (!program) return nullptr;
-    std::string name = reader.context().qualified(reader.name());
-    Unknown branch = ground;
-    if (output == BehaviouralSource::Output::voltage) branch = reader.context().circuit().add_branch("i(" + name + ")");
-    return std::make_unique<BehaviouralSource>(std::move(name), reader.loc(), output, a, b, branch,
-                                               std::move(*program), std::move(slots), kind);
+    return make_tree_source(reader, a, b, *tree, output, kind);
 }
 
 }  // namespace
+
+std::unique_ptr<Element> make_law_source(CardReader& reader, Unknown a, Unknown b, const expr::Node& law,
+                                         bool voltage, const char* kind) {
+    return make_tree_source(reader, a, b, law,
+                            voltage ? BehaviouralSource::Output::voltage : BehaviouralSource::Output::current, kind);
+}
 
 std::unique_ptr<Element> build_behavioural_source(CardReader& reader) {
     auto a = reader.next_node("positive node");

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "gravelsim/elements/build_context.hpp"
+#include "gravelsim/expr/expr.hpp"
 #include "source_spec.hpp"
 
 namespace gravelsim::elements {
@@ -31,6 +32,12 @@ std::unique_ptr<Element> build_stop(CardReader& reader);
 // E and G with VALUE={expr} (behavioural_source.cpp).
 bool has_value_expression(const CardReader& reader);
 std::unique_ptr<Element> build_value_source(CardReader& reader, bool voltage);
+// A source whose law is an expression tree built by the caller (POLY).
+std::unique_ptr<Element> make_law_source(CardReader& reader, Unknown a, Unknown b, const expr::Node& law,
+                                         bool voltage, const char* kind);
+// E, F, G, H with ngspice's POLY(n) form, after the output nodes (polynomial_source.cpp).
+bool has_polynomial_form(const CardReader& reader);
+std::unique_ptr<Element> build_polynomial_source(CardReader& reader, Unknown a, Unknown b);
 
 // Mechanical components (mechanical.cpp, body.cpp, delay_line.cpp).
 std::unique_ptr<Element> build_mass(CardReader& reader);

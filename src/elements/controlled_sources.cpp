@@ -141,25 +141,19 @@ private:
     Unknown k_;
 };
 
-// ngspice's POLY and TABLE forms stand where the controlling nodes or the
-// controlling source would: said precisely, rather than as a node that is not one.
+// ngspice's TABLE form stands where the controlling nodes or the controlling
+// source would: said precisely, rather than as a node that is not one.
 bool refuse_unsupported_form(CardReader& reader) {
     const netlist::Item* next = reader.peek();
     if (next == nullptr) return false;
     const bool call = next->kind == netlist::Item::Kind::call;
     const std::string& word = call ? next->name : next->value.text;
-    const bool poly = call && iequals(word, "poly");
-    const bool table = iequals(word, "table") && (call || !next->value.braced);
-    if (!poly && !table) return false;
+    if (!(iequals(word, "table") && (call || !next->value.braced))) return false;
     const char letter = static_cast<char>(std::toupper(static_cast<unsigned char>(reader.name()[0])));
-    const bool voltage_controlled = letter == 'E' || letter == 'G';
-    const std::string instead =
-        poly ? (voltage_controlled ? fmt::format("write the polynomial as {} n+ n- VALUE={{...}}", reader.name())
-                                   : "write the polynomial of i(Vname) as a B source")
-             : "write the table as a B source with pwl(), e.g. V={pwl(v(a), 0, 0, 1, 2)}";
     reader.error(call ? next->name_loc : next->loc,
-                 fmt::format("{}: the {} form of {} is not supported; {}", reader.name(), poly ? "POLY" : "TABLE",
-                             letter, instead));
+                 fmt::format("{}: the TABLE form of {} is not supported; write the table as a B source with pwl(), "
+                             "e.g. V={{pwl(v(a), 0, 0, 1, 2)}}",
+                             reader.name(), letter));
     while (reader.next() != nullptr) {
     }
     return true;
@@ -170,9 +164,8 @@ struct FourTerminal {
     double gain;
 };
 
-std::optional<FourTerminal> read_voltage_controlled(CardReader& reader, std::string_view gain_name) {
-    auto a = reader.next_node("positive output node");
-    auto b = reader.next_node("negative output node");
+std::optional<FourTerminal> read_voltage_controlled(CardReader& reader, std::string_view gain_name,
+                                                   std::optional<Unknown> a, std::optional<Unknown> b) {
     if (refuse_unsupported_form(reader)) return std::nullopt;
     auto c = reader.next_node("positive controlling node");
     auto d = reader.next_node("negative controlling node");
@@ -188,9 +181,8 @@ struct CurrentControl {
     double gain;
 };
 
-std::optional<CurrentControl> read_current_controlled(CardReader& reader, std::string_view gain_name) {
-    auto a = reader.next_node("positive output node");
-    auto b = reader.next_node("negative output node");
+std::optional<CurrentControl> read_current_controlled(CardReader& reader, std::string_view gain_name,
+                                                     std::optional<Unknown> a, std::optional<Unknown> b) {
     if (refuse_unsupported_form(reader)) return std::nullopt;
     const netlist::Value* controller = reader.next_value("controlling source name");
     auto gain = reader.next_number(gain_name);
@@ -202,7 +194,10 @@ std::optional<CurrentControl> read_current_controlled(CardReader& reader, std::s
 
 std::unique_ptr<Element> build_vcvs(CardReader& reader) {
     if (has_value_expression(reader)) return build_value_source(reader, true);
-    auto t = read_voltage_controlled(reader, "voltage gain");
+    auto a = reader.next_node("positive output node");
+    auto b = reader.next_node("negative output node");
+    if (has_polynomial_form(reader)) return a && b ? build_polynomial_source(reader, *a, *b) : nullptr;
+    auto t = read_voltage_controlled(reader, "voltage gain", a, b);
     bool clean = reader.finish();
     if (!t || !clean) return nullptr;
     std::string name = reader.context().qualified(reader.name());
@@ -212,7 +207,10 @@ std::unique_ptr<Element> build_vcvs(CardReader& reader) {
 
 std::unique_ptr<Element> build_vccs(CardReader& reader) {
     if (has_value_expression(reader)) return build_value_source(reader, false);
-    auto t = read_voltage_controlled(reader, "transconductance");
+    auto a = reader.next_node("positive output node");
+    auto b = reader.next_node("negative output node");
+    if (has_polynomial_form(reader)) return a && b ? build_polynomial_source(reader, *a, *b) : nullptr;
+    auto t = read_voltage_controlled(reader, "transconductance", a, b);
     // ngspice's m= (parallel copies) exists on G and F, not on E and H.
     auto m = reader.option("m");
     bool clean = reader.finish({"m"});
@@ -222,7 +220,10 @@ std::unique_ptr<Element> build_vccs(CardReader& reader) {
 }
 
 std::unique_ptr<Element> build_cccs(CardReader& reader) {
-    auto t = read_current_controlled(reader, "current gain");
+    auto a = reader.next_node("positive output node");
+    auto b = reader.next_node("negative output node");
+    if (has_polynomial_form(reader)) return a && b ? build_polynomial_source(reader, *a, *b) : nullptr;
+    auto t = read_current_controlled(reader, "current gain", a, b);
     auto m = reader.option("m");
     bool clean = reader.finish({"m"});
     if (!t || !clean) return nullptr;
@@ -231,7 +232,10 @@ std::unique_ptr<Element> build_cccs(CardReader& reader) {
 }
 
 std::unique_ptr<Element> build_ccvs(CardReader& reader) {
-    auto t = read_current_controlled(reader, "transresistance");
+    auto a = reader.next_node("positive output node");
+    auto b = reader.next_node("negative output node");
+    if (has_polynomial_form(reader)) return a && b ? build_polynomial_source(reader, *a, *b) : nullptr;
+    auto t = read_current_controlled(reader, "transresistance", a, b);
     bool clean = reader.finish();
     if (!t || !clean) return nullptr;
     std::string name = reader.context().qualified(reader.name());
