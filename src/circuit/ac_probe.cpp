@@ -1,6 +1,9 @@
 #include "gravelsim/circuit/ac_probe.hpp"
 
 #include <cmath>
+#include <vector>
+
+#include "gravelsim/circuit/stamp.hpp"
 
 namespace gravelsim {
 namespace {
@@ -69,6 +72,42 @@ private:
     AcPart part_;
 };
 
+// A linear element whose current is a rate (a capacitor, a mass): the row of
+// its admittance G + jwC at one terminal, applied to the solution phasors.
+class AdmittanceAcProbe final : public AcProbe {
+public:
+    AdmittanceAcProbe(std::vector<MatrixEntry> g, std::vector<MatrixEntry> c, double sign, AcPart p)
+        : g_(std::move(g)), c_(std::move(c)), sign_(sign), part_(p) {}
+    double value(double omega, std::span<const Complex> x) const override {
+        Complex i{};
+        for (const auto& e : g_) i += e.value * at(x, e.col);
+        for (const auto& e : c_) i += Complex(0.0, omega) * e.value * at(x, e.col);
+        return part_of(sign_ * i, part_);
+    }
+
+private:
+    std::vector<MatrixEntry> g_, c_;
+    double sign_;
+    AcPart part_;
+};
+
+AcProbePtr admittance_probe(const Element& element, AcPart part) {
+    Stamper s;
+    element.stamp(s);
+    // The current from n+ through the element is what its stamp takes out of
+    // n+'s equation (or puts into n-'s where n+ is ground).
+    const auto [a, b] = element.terminals();
+    const Unknown row = a != ground ? a : b;
+    const double sign = a != ground ? 1.0 : -1.0;
+    if (row == ground) return nullptr;
+    std::vector<MatrixEntry> g, c;
+    for (const auto& e : s.g_entries())
+        if (e.row == row) g.push_back(e);
+    for (const auto& e : s.c_entries())
+        if (e.row == row) c.push_back(e);
+    return std::make_unique<AdmittanceAcProbe>(std::move(g), std::move(c), sign, part);
+}
+
 }  // namespace
 
 AcProbePtr make_node_ac_probe(AcQuantity quantity, AcPart part, Unknown a, Unknown b) {
@@ -82,6 +121,7 @@ AcProbePtr make_current_ac_probe(const Element& element, AcPart part) {
         return std::make_unique<ElementAcProbe>(element, part);
     auto signal = element.linear_current();
     if (signal) return std::make_unique<CurrentAcProbe>(element, std::move(*signal), part);
+    if (element.current_needs_rates() && element.nonlinear() == nullptr) return admittance_probe(element, part);
     return nullptr;
 }
 

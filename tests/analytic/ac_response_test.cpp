@@ -103,7 +103,8 @@ TEST(AcRlc, SeriesRlc_CapacitorVoltageAndCurrentMatchClosedForm) {
     const double r = 10, l = 10e-3, c = 10e-6;
     Table t = ac_table("Series RLC\nV1 in 0 AC 1\nR1 in mid 10\nL1 mid out 10m\nC1 out 0 10u\n"
                        ".ac dec 50 10 100k\n"
-                       ".print ac vm(out) vp(out) vdb(out) vr(out) vi(out) im(l1) ip(l1) ir(l1) ii(l1) idb(l1)\n");
+                       ".print ac vm(out) vp(out) vdb(out) vr(out) vi(out) im(l1) ip(l1) ir(l1) ii(l1) idb(l1) "
+                       "im(c1) ip(c1)\n");
     ASSERT_EQ(t.rows.size(), 4u * 50u + 1u);
     double peak_current = 0, peak_at = 0;
     for (std::size_t k = 0; k < t.rows.size(); ++k) {
@@ -113,6 +114,7 @@ TEST(AcRlc, SeriesRlc_CapacitorVoltageAndCurrentMatchClosedForm) {
         const Complex vc = i / Complex(0.0, w * c);
         expect_phasor(t, k, "vm(out)", "vp(out)", vc);
         expect_phasor(t, k, "im(l1)", "ip(l1)", i);
+        expect_phasor(t, k, "im(c1)", "ip(c1)", i);  // the loop current, from jwC v(out)
         EXPECT_NEAR(t.rows[k][t.column("vr(out)")], vc.real(), magnitude_tolerance * std::abs(vc));
         EXPECT_NEAR(t.rows[k][t.column("vi(out)")], vc.imag(), magnitude_tolerance * std::abs(vc));
         EXPECT_NEAR(t.rows[k][t.column("ir(l1)")], i.real(), magnitude_tolerance * std::abs(i));
@@ -128,6 +130,22 @@ TEST(AcRlc, SeriesRlc_CapacitorVoltageAndCurrentMatchClosedForm) {
     const double f0 = 1 / (2 * pi * std::sqrt(l * c));
     EXPECT_LT(std::abs(std::log10(peak_at / f0)), 0.5 / 50) << peak_at;
     EXPECT_LE(peak_current, 1 / r * (1 + 1e-12));
+}
+
+// A capacitor written from ground to the node: its current, from n+ (ground)
+// through it to n-, is -jwC v(out).
+TEST(AcRc, CapacitorFromGround_CurrentIsMinusJwCV) {
+    const double r = 1e3, c = 1e-6;
+    Table t = ac_table("RC reversed\nV1 in 0 AC 1\nR1 in out 1k\nC1 0 out 1u\n.ac dec 10 10 100k\n"
+                       ".print ac im(c1) ip(c1) ir(c1) ii(c1)\n");
+    for (std::size_t k = 0; k < t.rows.size(); ++k) {
+        const double w = 2 * pi * t.rows[k][0];
+        const Complex v = 1.0 / Complex(1.0, w * r * c);
+        const Complex i = -Complex(0.0, w * c) * v;
+        expect_phasor(t, k, "im(c1)", "ip(c1)", i);
+        EXPECT_NEAR(t.rows[k][t.column("ir(c1)")], i.real(), magnitude_tolerance * std::abs(i));
+        EXPECT_NEAR(t.rows[k][t.column("ii(c1)")], i.imag(), magnitude_tolerance * std::abs(i));
+    }
 }
 
 // The mass matrix of a rigid beam seen at its axles (m, af, ar, R^2), as in
