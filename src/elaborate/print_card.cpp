@@ -104,6 +104,46 @@ private:
     Diagnostics& diags_;
 };
 
+// Xyce's wildcards: v(*), v(b*), i(x1*), with * any run of characters and ?
+// one character, matched against the flattened lower-case names.
+bool glob_match(std::string_view pattern, std::string_view name) {
+    if (pattern.empty()) return name.empty();
+    if (pattern[0] == '*')
+        return glob_match(pattern.substr(1), name) || (!name.empty() && glob_match(pattern, name.substr(1)));
+    return !name.empty() && (pattern[0] == '?' || pattern[0] == name[0]) && glob_match(pattern.substr(1), name.substr(1));
+}
+
+bool is_wildcard(const netlist::Item& item) {
+    return item.kind == netlist::Item::Kind::call && item.args.size() == 1 &&
+           item.args[0].text.find_first_of("*?") != std::string::npos;
+}
+
+// The names a wildcard of a voltage probe (v, vm, ...) or of an element probe
+// (i, p, im, ...) matches, in the circuit's order.
+std::vector<std::string> wildcard_names(const Circuit& circuit, const netlist::Item& item) {
+    std::string pattern = to_lower(item.args[0].text);
+    std::replace(pattern.begin(), pattern.end(), ':', '.');
+    std::vector<std::string> names;
+    if (std::tolower(static_cast<unsigned char>(item.name[0])) == 'v') {
+        for (std::size_t u = 0; u < circuit.unknown_count(); ++u) {
+            const auto unknown = static_cast<Unknown>(u);
+            if (!circuit.is_node(unknown)) continue;
+            const std::string& label = circuit.unknown_name(unknown);  // v(name)
+            std::string name = label.substr(2, label.size() - 3);
+            if (glob_match(pattern, name)) names.push_back(std::move(name));
+        }
+    } else {
+        for (const auto& e : circuit.elements())
+            if (e->has_through_current() && glob_match(pattern, e->name())) names.push_back(e->name());
+    }
+    return names;
+}
+
+void warn_empty_wildcard(const netlist::Item& item, Diagnostics& diags) {
+    diags.warning(item.loc, fmt::format("{}({}) matches nothing; no column written", to_lower(item.name),
+                                        item.args[0].text));
+}
+
 // Binds v(...) and i(...) inside a named expression to sub-probes.
 class ExpressionBinder final : public expr::Binder {
 public:
@@ -157,6 +197,15 @@ void Elaborator::read_print(const netlist::DotCard& card) {
             // ngspice's par('expression'): a column of that expression, headed by it.
             if (ProbePtr probe = read_tran_expression(item.args[0]))
                 circuit_->outputs.push_back({to_lower(item.args[0].text), std::move(probe), item.loc});
+            continue;
+        }
+        if (is_wildcard(item)) {
+            const std::vector<std::string> names = wildcard_names(*circuit_, item);
+            if (names.empty()) warn_empty_wildcard(item, diags_);
+            const std::string function = to_lower(item.name);
+            for (const auto& name : names)
+                if (auto probe = factory.make(function, item.name_loc, {{name, item.args[0].loc}}))
+                    circuit_->outputs.push_back({function + "(" + name + ")", std::move(probe), item.loc});
             continue;
         }
         if (item.kind == netlist::Item::Kind::call) {
@@ -236,6 +285,16 @@ void Elaborator::read_print_ac(const netlist::DotCard& card) {
         }
         if (item.kind != netlist::Item::Kind::call) {
             diags_.error(item.loc, "expected an AC probe such as vm(node), vp(node), vdb(a,b), im(element), xm(node)");
+            continue;
+        }
+        if (is_wildcard(item)) {
+            const std::vector<std::string> names = wildcard_names(*circuit_, item);
+            if (names.empty()) warn_empty_wildcard(item, diags_);
+            for (const auto& name : names) {
+                const netlist::Value arg{name, item.args[0].loc, false};
+                if (AcProbePtr p = read_ac_signal(item.name, item.name_loc, item.loc, {arg}))
+                    circuit_->ac_outputs.push_back({to_lower(item.name) + "(" + name + ")", std::move(p)});
+            }
             continue;
         }
         if (AcProbePtr p = read_ac_signal(item.name, item.name_loc, item.loc, item.args))

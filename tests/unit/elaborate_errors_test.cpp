@@ -737,6 +737,19 @@ TEST(PrintCard, XyceSpellings_AreReadOrSkippedWithAWarning) {
                            10, 1));
 }
 
+TEST(PrintCard, XyceWildcards_ExpandToTheMatchingNodesAndElements) {
+    auto e = test_support::elaborate_text(
+        "t\nV1 in 0 AC 1\nR1 in b1 1k\nR2 b1 b2 1k\nC1 b2 0 1u\n.tran 1u 10u\n.ac dec 1 1 10\n"
+        ".print tran v(b*) i(r?) v(zz*)\n.print ac vm(*) im(c*)\n");
+    ASSERT_FALSE(e->diags.has_errors()) << e->messages();
+    std::vector<std::string> tran, ac;
+    for (const auto& c : e->circuit->outputs) tran.push_back(c.header);
+    for (const auto& c : e->circuit->ac_outputs) ac.push_back(c.header);
+    EXPECT_EQ(tran, (std::vector<std::string>{"v(b1)", "v(b2)", "i(r1)", "i(r2)"}));
+    EXPECT_EQ(ac, (std::vector<std::string>{"vm(in)", "vm(b1)", "vm(b2)", "im(c1)"}));
+    EXPECT_TRUE(warning_at(*e, "v(zz*) matches nothing; no column written", 8, 25));
+}
+
 TEST(UserFunctions, ParamCardForm_DefinesAFunction) {
     auto e = test_support::elaborate_text("t\n.param dbl(x)={2*x} r0=3\nV1 1 0 {dbl(r0)}\nR1 1 0 1\n.op\n");
     ASSERT_FALSE(e->diags.has_errors()) << e->messages();
