@@ -36,6 +36,19 @@ void Parser::open_subckt(FileContext& ctx, bool lexed_ok) {
         i = 2;
     }
 
+    // HSPICE's parenthesised pin list, .subckt NAME (a b c): read as the pins.
+    if (i == 2 && i < g.size() && g.token(i).kind == TokenKind::lparen && g.match(i) != ItemGrouper::npos) {
+        const std::size_t close = g.match(i);
+        bool pins_only = true;
+        for (std::size_t k = i + 1; k < close; ++k)
+            pins_only = pins_only && (g.token(k).kind == TokenKind::word || g.token(k).kind == TokenKind::comma);
+        if (pins_only) {
+            for (std::size_t k = i + 1; k < close; ++k)
+                if (g.token(k).kind == TokenKind::word) def->pins.push_back(g.value_of(k));
+            i = close + 1;
+        }
+    }
+
     bool saw_params_keyword = false;
     for (; i < g.size(); ++i) {
         const Token& t = g.token(i);
