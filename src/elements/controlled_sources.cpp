@@ -190,14 +190,31 @@ std::optional<CurrentControl> read_current_controlled(CardReader& reader, std::s
     return CurrentControl{*a, *b, reader.context().qualified(controller->text), controller->loc, *gain};
 }
 
+// The output nodes; with ngspice's POLY(n) after them, the whole element.
+struct Outputs {
+    std::optional<Unknown> a, b;
+    bool polynomial = false;
+    std::unique_ptr<Element> element;
+};
+
+Outputs read_outputs(CardReader& reader) {
+    Outputs out;
+    out.a = reader.next_node("positive output node");
+    out.b = reader.next_node("negative output node");
+    if (has_polynomial_form(reader)) {
+        out.polynomial = true;
+        if (out.a && out.b) out.element = build_polynomial_source(reader, *out.a, *out.b);
+    }
+    return out;
+}
+
 }  // namespace
 
 std::unique_ptr<Element> build_vcvs(CardReader& reader) {
     if (has_value_expression(reader)) return build_value_source(reader, true);
-    auto a = reader.next_node("positive output node");
-    auto b = reader.next_node("negative output node");
-    if (has_polynomial_form(reader)) return a && b ? build_polynomial_source(reader, *a, *b) : nullptr;
-    auto t = read_voltage_controlled(reader, "voltage gain", a, b);
+    Outputs out = read_outputs(reader);
+    if (out.polynomial) return std::move(out.element);
+    auto t = read_voltage_controlled(reader, "voltage gain", out.a, out.b);
     bool clean = reader.finish();
     if (!t || !clean) return nullptr;
     std::string name = reader.context().qualified(reader.name());
@@ -207,10 +224,9 @@ std::unique_ptr<Element> build_vcvs(CardReader& reader) {
 
 std::unique_ptr<Element> build_vccs(CardReader& reader) {
     if (has_value_expression(reader)) return build_value_source(reader, false);
-    auto a = reader.next_node("positive output node");
-    auto b = reader.next_node("negative output node");
-    if (has_polynomial_form(reader)) return a && b ? build_polynomial_source(reader, *a, *b) : nullptr;
-    auto t = read_voltage_controlled(reader, "transconductance", a, b);
+    Outputs out = read_outputs(reader);
+    if (out.polynomial) return std::move(out.element);
+    auto t = read_voltage_controlled(reader, "transconductance", out.a, out.b);
     // ngspice's m= (parallel copies) exists on G and F, not on E and H.
     auto m = reader.option("m");
     bool clean = reader.finish({"m"});
@@ -220,10 +236,9 @@ std::unique_ptr<Element> build_vccs(CardReader& reader) {
 }
 
 std::unique_ptr<Element> build_cccs(CardReader& reader) {
-    auto a = reader.next_node("positive output node");
-    auto b = reader.next_node("negative output node");
-    if (has_polynomial_form(reader)) return a && b ? build_polynomial_source(reader, *a, *b) : nullptr;
-    auto t = read_current_controlled(reader, "current gain", a, b);
+    Outputs out = read_outputs(reader);
+    if (out.polynomial) return std::move(out.element);
+    auto t = read_current_controlled(reader, "current gain", out.a, out.b);
     auto m = reader.option("m");
     bool clean = reader.finish({"m"});
     if (!t || !clean) return nullptr;
@@ -232,10 +247,9 @@ std::unique_ptr<Element> build_cccs(CardReader& reader) {
 }
 
 std::unique_ptr<Element> build_ccvs(CardReader& reader) {
-    auto a = reader.next_node("positive output node");
-    auto b = reader.next_node("negative output node");
-    if (has_polynomial_form(reader)) return a && b ? build_polynomial_source(reader, *a, *b) : nullptr;
-    auto t = read_current_controlled(reader, "transresistance", a, b);
+    Outputs out = read_outputs(reader);
+    if (out.polynomial) return std::move(out.element);
+    auto t = read_current_controlled(reader, "transresistance", out.a, out.b);
     bool clean = reader.finish();
     if (!t || !clean) return nullptr;
     std::string name = reader.context().qualified(reader.name());
