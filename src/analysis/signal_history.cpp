@@ -24,11 +24,19 @@ double SignalHistory::longest_delay() const {
 
 void SignalHistory::record(double t, std::span<const double> x, std::span<const double> xdot) {
     for (auto& c : channels_) {
-        Sample sample{t, c.sense.state_value(x), c.sense.state_value(xdot)};
+        const double rate = c.sense.state_value(xdot);
+        Sample sample{t, c.sense.state_value(x), rate, rate};
         if (!c.samples.empty() && t < c.samples.back().t) continue;
-        // The same instant again (a state made consistent after a restart) replaces the sample.
-        if (!c.samples.empty() && t == c.samples.back().t) c.samples.back() = sample;
-        else c.samples.push_back(sample);
+        // The same instant again (a state made consistent after a restart)
+        // replaces the sample, but the step that ended there keeps the rate it
+        // arrived with: a Hermite piece with the rate after a corner would
+        // overshoot before it.
+        if (!c.samples.empty() && t == c.samples.back().t) {
+            sample.rate_before = c.samples.back().rate_before;
+            c.samples.back() = sample;
+        } else {
+            c.samples.push_back(sample);
+        }
         // Keep one sample older than t_prev - delay, t_prev being the sample
         // before this one: the output rows interpolated inside the step just
         // accepted, (t_prev, t], still read the delayed signal down to there.
@@ -56,7 +64,7 @@ double SignalHistory::value(const Element& owner, double t) const {
     const double u = (t - a->t) / h;
     const double u2 = u * u, u3 = u2 * u;
     return (2 * u3 - 3 * u2 + 1) * a->value + (u3 - 2 * u2 + u) * h * a->rate + (-2 * u3 + 3 * u2) * b->value +
-           (u3 - u2) * h * b->rate;
+           (u3 - u2) * h * b->rate_before;
 }
 
 double SignalHistory::rate(const Element& owner, double t) const {
@@ -69,7 +77,7 @@ double SignalHistory::rate(const Element& owner, double t) const {
     const double u = (t - a->t) / h;
     const double u2 = u * u;
     return ((6 * u2 - 6 * u) * a->value + (6 * u - 6 * u2) * b->value) / h + (3 * u2 - 4 * u + 1) * a->rate +
-           (3 * u2 - 2 * u) * b->rate;
+           (3 * u2 - 2 * u) * b->rate_before;
 }
 
 }  // namespace gravelsim

@@ -24,6 +24,8 @@ const std::vector<ElementKind>& element_kinds() {
          elements::build_behavioural_source},
         {"d", false, "Dname anode cathode model [area] [OFF]", "junction diode (.model NAME D(...))",
          elements::build_diode},
+        {"t", false, "Tname n1 n2 n3 n4 Z0=z TD=t (or F=f [NL=n])", "lossless transmission line (ngspice's T)",
+         elements::build_transmission_line},
         {"s", false, "Sname n+ n- nc+ nc- model [ON|OFF]", "voltage-controlled switch (.model NAME SW(...))",
          elements::build_voltage_switch},
         // Mechanical components in SI units (mobility analogy), mapped in elements/mechanical.cpp.

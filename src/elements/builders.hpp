@@ -51,6 +51,7 @@ std::unique_ptr<Element> build_road_force(CardReader& reader);
 std::unique_ptr<Element> build_body(CardReader& reader);
 std::unique_ptr<Element> build_actuator(CardReader& reader);
 std::unique_ptr<Element> build_delay_line(CardReader& reader);
+std::unique_ptr<Element> build_transmission_line(CardReader& reader);
 
 // The electrical elements the mechanical ones map onto; `kind` names the
 // component in messages ("spring", not "inductor").

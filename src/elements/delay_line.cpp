@@ -382,4 +382,58 @@ std::unique_ptr<Element> build_delay_line(CardReader& reader) {
     return build_delayed(reader, DelayedSource::Output::voltage);
 }
 
+// Tname n1 n2 n3 n4 Z0=z TD=t (or F=f [NL=n]): ngspice's lossless line, by
+// the method of characteristics. Each port is Z0 in series with a delay line
+// that repeats the far port's V + Z0 I one delay later:
+//   V1(t) - Z0 I1(t) = V2(t - TD) + Z0 I2(t - TD), and the same from port 2,
+// with I into n1 and n3. At DC that is ngspice's through connection.
+std::unique_ptr<Element> build_transmission_line(CardReader& reader) {
+    auto n1 = reader.next_node("port 1 positive node");
+    auto n2 = reader.next_node("port 1 negative node");
+    auto n3 = reader.next_node("port 2 positive node");
+    auto n4 = reader.next_node("port 2 negative node");
+    std::optional<double> z0 = reader.option("z0");
+    if (!z0) z0 = reader.option("zo");
+    auto td = reader.option("td");
+    auto frequency = reader.option("f");
+    auto length = reader.option("nl");
+    const bool initial_conditions = reader.find_option("ic") != nullptr;
+    bool clean = reader.finish({"z0", "zo", "td", "f", "nl", "ic"});
+    if (!n1 || !n2 || !n3 || !n4 || !clean) return nullptr;
+    const std::string name = reader.context().qualified(reader.name());
+    if (initial_conditions) {
+        reader.error(reader.find_option("ic")->loc,
+                     fmt::format("{}: IC= of a transmission line is not supported; the line starts from the "
+                                 "operating point",
+                                 name));
+        return nullptr;
+    }
+    if (!z0 || !(*z0 > 0) || !std::isfinite(*z0)) {
+        reader.error(reader.loc(), fmt::format("{}: a transmission line needs a positive Z0=", name));
+        return nullptr;
+    }
+    // ngspice: TD, or NL wavelengths (0.25 by default) at F.
+    double delay = 0.0;
+    if (td) delay = *td;
+    else if (frequency && *frequency > 0) delay = length.value_or(0.25) / *frequency;
+    if (!(delay > 0) || !std::isfinite(delay)) {
+        reader.error(reader.loc(), fmt::format("{}: a transmission line needs a positive TD=, or F= (with NL=)", name));
+        return nullptr;
+    }
+    Circuit& circuit = reader.context().circuit();
+    const Unknown m1 = circuit.node(name + "#1"), m2 = circuit.node(name + "#2");
+    // Z0 I at a port is the drop across its Z0: v(n) - v(m).
+    auto far_wave = [&](Unknown a, Unknown b, Unknown m) {
+        return std::vector<SenseTerm>{{a, b, "", reader.loc(), 1.0}, {a, m, "", reader.loc(), 1.0}};
+    };
+    circuit.add_element(make_conductance(name + "#z1", reader.loc(), *n1, m1, 1.0 / *z0, "transmission line port"));
+    circuit.add_element(make_conductance(name + "#z2", reader.loc(), *n3, m2, 1.0 / *z0, "transmission line port"));
+    const Unknown k1 = circuit.add_branch("i(" + name + "#1)");
+    circuit.add_element(std::make_unique<DelayedSource>(name + "#1", reader.loc(), DelayedSource::Output::voltage, m1,
+                                                        *n2, k1, far_wave(*n3, *n4, m2), delay, 1.0));
+    const Unknown k2 = circuit.add_branch("i(" + name + ")");
+    return std::make_unique<DelayedSource>(name, reader.loc(), DelayedSource::Output::voltage, m2, *n4, k2,
+                                           far_wave(*n1, *n2, m1), delay, 1.0);
+}
+
 }  // namespace gravelsim::elements

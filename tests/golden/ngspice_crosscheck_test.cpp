@@ -142,7 +142,8 @@ INSTANTIATE_TEST_SUITE_P(
                       CrossCheck{"am_source.cir", "2u 2m 0 20n"},
                       CrossCheck{"peer_suite_forms.cir", "10u 3m 0 0.1u"},
                       CrossCheck{"uic_coupled.cir", "0.1m 40m 0 1u uic"},
-                      CrossCheck{"poly_sources.cir", "10u 2m 0 0.1u"}),
+                      CrossCheck{"poly_sources.cir", "10u 2m 0 0.1u"},
+                      CrossCheck{"transmission_line.cir", "10p 20n 0 0.2p"}),
     [](const ::testing::TestParamInfo<CrossCheck>& info) {
         std::string name = info.param.file;
         name = name.substr(0, name.find('.'));

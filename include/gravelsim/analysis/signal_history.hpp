@@ -32,8 +32,11 @@ public:
     [[nodiscard]] double rate(const Element& owner, double t) const override;
 
 private:
+    // At a restart (a source's corner) the same instant is recorded twice:
+    // the rate arriving there (rate_before, for the step that ends at t) and
+    // the rate leaving it (rate, for the step that starts there) differ.
     struct Sample {
-        double t, value, rate;
+        double t, value, rate, rate_before;
     };
     struct Channel {
         LinearSignal sense;
