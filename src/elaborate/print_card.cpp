@@ -118,13 +118,15 @@ bool is_wildcard(const netlist::Item& item) {
            item.args[0].text.find_first_of("*?") != std::string::npos;
 }
 
-// The names a wildcard of a voltage probe (v, vm, ...) or of an element probe
+// The names a wildcard of a node probe (v, vm, x, ...) or of an element probe
 // (i, p, im, ...) matches, in the circuit's order.
 std::vector<std::string> wildcard_names(const Circuit& circuit, const netlist::Item& item) {
     std::string pattern = to_lower(item.args[0].text);
     std::replace(pattern.begin(), pattern.end(), ':', '.');
     std::vector<std::string> names;
-    if (std::tolower(static_cast<unsigned char>(item.name[0])) == 'v') {
+    // v, x, a (and their AC parts vm, xm, am, ...) read nodes; i, p, w, e elements.
+    const char kind = static_cast<char>(std::tolower(static_cast<unsigned char>(item.name[0])));
+    if (kind == 'v' || kind == 'x' || kind == 'a') {
         for (std::size_t u = 0; u < circuit.unknown_count(); ++u) {
             const auto unknown = static_cast<Unknown>(u);
             if (!circuit.is_node(unknown)) continue;
