@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "elaborator_impl.hpp"
+#include "gravelsim/netlist/parser.hpp"
 #include "gravelsim/output/csv_writer.hpp"
 #include "gravelsim/util/suggest.hpp"
 #include "value_eval.hpp"
@@ -14,13 +15,7 @@ namespace {
 
 // ngspice cards that change nothing gravelsim computes.
 
-bool is_ignored_card(const std::string& command) {
-    static const char* ignored[] = {"save", "plot", "width", "probe", "global",
-                                    "csparam", "title", "four", "disto", "noise", "sens", "pz", "tf"};
-    for (const char* c : ignored)
-        if (command == c) return true;
-    return false;
-}
+bool is_ignored_card(const std::string& command) { return netlist::is_unread_card(command); }
 
 bool is_known_card(const std::string& command) {
     static const char* known[] = {"param", "func", "tran", "options", "option", "opt", "ic", "nodeset", "print", "op", "road", "ac", "modes", "meas", "measure", "step", "model", "temp"};

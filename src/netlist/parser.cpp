@@ -153,17 +153,6 @@ void Parser::element_card(FileContext& ctx, const Token& first) {
     scope().statements.emplace_back(std::move(card));
 }
 
-namespace {
-
-bool is_unread_card(std::string_view command) {
-    for (const char* c : {"save", "plot", "width", "probe", "global", "csparam", "title", "four", "disto", "noise",
-                          "sens", "pz", "tf"})
-        if (command == c) return true;
-    return false;
-}
-
-}  // namespace
-
 Parser::Flow Parser::dot_card(FileContext& ctx, const Token& first, bool lexed_ok) {
     const std::string command = to_lower(first.text.substr(1));
     if (command.empty()) {
@@ -232,6 +221,13 @@ Netlist parse_file(const std::filesystem::path& path, SourceManager& sources, Di
         return {};
     }
     return parse_text(path.string(), std::move(text), sources, diags, limits);
+}
+
+bool is_unread_card(std::string_view command) {
+    for (const char* c : {"save", "plot", "width", "probe", "global", "csparam", "title", "four", "disto", "noise",
+                          "sens", "pz", "tf"})
+        if (command == c) return true;
+    return false;
 }
 
 }  // namespace gravelsim::netlist

@@ -1,6 +1,7 @@
 #pragma once
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "gravelsim/diag/diagnostics.hpp"
 #include "gravelsim/diag/source_manager.hpp"
@@ -48,6 +49,11 @@ struct ParseLimits {
 // holds only the title.
 Netlist parse_file(const std::filesystem::path& path, SourceManager& sources, Diagnostics& diags,
                    const ParseLimits& limits = {});
+
+// The ngspice cards gravelsim accepts with a warning and never reads
+// (.save .four ...): the parser keeps none of their items, the elaborator
+// warns about them. One list for both.
+bool is_unread_card(std::string_view command);
 
 // Parses text already in memory; `path_label` names it in messages and is the
 // base for relative .include paths.
