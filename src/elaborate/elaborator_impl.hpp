@@ -71,6 +71,7 @@ private:
     void read_ac(const netlist::DotCard& card);
     void read_print_ac(const netlist::DotCard& card);
     bool skip_xyce_print_option(const netlist::Item& item);
+    bool skip_xyce_device_parameter(const netlist::Item& item);
     void read_measure(const netlist::DotCard& card);
     // The signals of .meas (print_card.cpp): a transient probe call, a
     // {expression} over probes, an AC probe call; null after an error.

@@ -231,12 +231,7 @@ void Elaborator::read_print(const netlist::DotCard& card) {
         // name={expression} or a bare {expression}.
         const netlist::Value& text = item.value;
         std::string header = item.kind == netlist::Item::Kind::assignment ? to_lower(item.name) : to_lower(text.text);
-        if (item.kind == netlist::Item::Kind::value && !text.braced && text.text.find(':') != std::string::npos) {
-            diags_.warning(item.loc, fmt::format("'{}' (Xyce's output of a device parameter) is not written by "
-                                                 "gravelsim; column skipped",
-                                                 text.text));
-            continue;
-        }
+        if (skip_xyce_device_parameter(item)) continue;
         if (item.kind == netlist::Item::Kind::value && !text.braced) {
             diags_.error(item.loc, fmt::format("'{}' is not a probe; write v(node), i(element), x(node), a(node), "
                                                "p(element), e(element) or name={{expression}}",
@@ -266,6 +261,17 @@ bool Elaborator::skip_xyce_print_option(const netlist::Item& item) {
     return true;
 }
 
+// Xyce's device-parameter columns (R1:R): warned about and consumed.
+bool Elaborator::skip_xyce_device_parameter(const netlist::Item& item) {
+    if (item.kind != netlist::Item::Kind::value || item.value.braced ||
+        item.value.text.find(':') == std::string::npos)
+        return false;
+    diags_.warning(item.loc, fmt::format("'{}' (Xyce's output of a device parameter) is not written by gravelsim; "
+                                         "column skipped",
+                                         item.value.text));
+    return true;
+}
+
 // .print ac: ngspice's vm vp vdb vr vi (node voltages) and im ip idb ir ii
 // (element currents), plus the mechanical xm xp xdb (displacement V/jw) and
 // am ap adb (acceleration jwV).
@@ -279,12 +285,7 @@ void Elaborator::read_print_ac(const netlist::DotCard& card) {
                                                  item.value.text));
             continue;
         }
-        if (item.kind == netlist::Item::Kind::value && item.value.text.find(':') != std::string::npos) {
-            diags_.warning(item.loc, fmt::format("'{}' (Xyce's output of a device parameter) is not written by "
-                                                 "gravelsim; column skipped",
-                                                 item.value.text));
-            continue;
-        }
+        if (skip_xyce_device_parameter(item)) continue;
         if (item.kind != netlist::Item::Kind::call) {
             diags_.error(item.loc, "expected an AC probe such as vm(node), vp(node), vdb(a,b), im(element), xm(node)");
             continue;
