@@ -2,6 +2,7 @@
 
 #include "gravelsim/analysis/simulation_error.hpp"
 #include "gravelsim/sundials/handles.hpp"
+#include "modal_transient.hpp"
 #include "transient_form.hpp"
 #include "transient_runs.hpp"
 #include "transient_support.hpp"
@@ -21,8 +22,16 @@ TransientStats run_transient(const MnaSystem& system, const AnalysisSpec& spec, 
             return stats;
         }
         TransientForm form(system);
-        TransientStats stats = form.stateless() ? evaluate_without_states(system, form, spec, start, sink, stop)
-                                                : integrate_with_ida(system, form, spec, start, sink, stop);
+        std::string not_modal;
+        std::optional<TransientStats> modal;
+        if (!form.stateless()) modal = integrate_modally(system, form, spec, start, sink, stop, not_modal);
+        if (!modal && spec.options.integrator == IntegratorChoice::modal)
+            throw SimulationError("the modal integrator (.options integrator=modal) does not apply: " +
+                                  (form.stateless() ? std::string("the network has no states") : not_modal));
+        TransientStats stats = modal                ? std::move(*modal)
+                               : form.stateless() ? evaluate_without_states(system, form, spec, start, sink, stop)
+                                                  : integrate_with_ida(system, form, spec, start, sink, stop);
+        if (!modal && !form.stateless()) stats.notes.push_back("modal integrator not used: " + not_modal);
         stats.notes.insert(stats.notes.begin(), form.notes().begin(), form.notes().end());
         stats.warnings.insert(stats.warnings.begin(), start.warnings.begin(), start.warnings.end());
         return stats;

@@ -96,6 +96,15 @@ bool MeasurementRecorder::needs_rates() const {
     });
 }
 
+bool MeasurementRecorder::add_reads(ReadSet& reads) const {
+    for (const Measurement& m : measurements_) {
+        if (m.signal && !m.signal->add_reads(reads)) return false;
+        for (const ProbePtr& p : m.more_signals)
+            if (p && !p->add_reads(reads)) return false;
+    }
+    return true;
+}
+
 void MeasurementRecorder::row(const SolutionView& s, const SourceContext& ctx) {
     if (measurements_.empty()) return;
     times_.push_back(s.t);

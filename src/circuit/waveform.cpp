@@ -47,6 +47,7 @@ public:
     [[nodiscard]] double derivative(double) const override { return 0.0; }
     [[nodiscard]] double higher_derivative(double, int) const override { return 0.0; }
     [[nodiscard]] std::string describe() const override { return fmt::format("DC {}", value_); }
+    [[nodiscard]] bool piecewise_linear() const override { return true; }
 
 private:
     double value_;
@@ -173,6 +174,7 @@ public:
 
     [[nodiscard]] double highest_frequency() const override { return per_ > 0 ? 1.0 / per_ : 0.0; }
     [[nodiscard]] std::string describe() const override { return describe_call("PULSE", args_); }
+    [[nodiscard]] bool piecewise_linear() const override { return true; }
 
 private:
     std::vector<double> args_;
@@ -259,6 +261,7 @@ public:
     }
 
     [[nodiscard]] std::string describe() const override { return describe_call("PWL", args_); }
+    [[nodiscard]] bool piecewise_linear() const override { return true; }
 
 private:
     std::vector<double> args_;

@@ -32,6 +32,14 @@ public:
             if (column.probe->needs_rates()) return true;
         return false;
     }
+    std::optional<ReadSet> reads(std::size_t unknowns) const override {
+        ReadSet reads(unknowns);
+        if (!measurements_.add_reads(reads)) return std::nullopt;
+        if (writer_ != nullptr)
+            for (const auto& column : circuit_.outputs)
+                if (!column.probe->add_reads(reads)) return std::nullopt;
+        return reads;
+    }
 
 private:
     const Circuit& circuit_;

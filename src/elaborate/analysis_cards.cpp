@@ -376,6 +376,14 @@ void Elaborator::read_options(const netlist::DotCard& card) {
             else diags_.error(item.value.loc, fmt::format("solver must be dense, klu or auto, not '{}'", item.value.text));
             continue;
         }
+        if (key == "integrator") {
+            std::string v = to_lower(item.value.text);
+            if (v == "modal") o.integrator = IntegratorChoice::modal;
+            else if (v == "bdf") o.integrator = IntegratorChoice::bdf;
+            else if (v == "auto") o.integrator = IntegratorChoice::automatic;
+            else diags_.error(item.value.loc, fmt::format("integrator must be modal, bdf or auto, not '{}'", item.value.text));
+            continue;
+        }
         if (key == "seed" || key == "temp" || key == "tnom") continue;  // read_seed, before the elements
         if (key == "wavelength") {
             auto v = evaluate_value(item.value, globals_, diags_, false, "m");

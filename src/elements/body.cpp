@@ -30,6 +30,7 @@ public:
         s.capacitance(front_, rear_, -mm_);
     }
     bool has_sources() const override { return front_weight_ != 0.0 || rear_weight_ != 0.0; }
+    bool sources_piecewise_linear() const override { return true; }  // constant
     // The weight is constant: the same at the operating point and in a transient; no AC part.
     void add_sources(const SourceContext& ctx, SourceVector& b) const override {
         if (ctx.derivative != 0) return;

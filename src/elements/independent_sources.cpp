@@ -14,6 +14,7 @@ public:
     const char* kind() const override { return kind_; }
     void stamp(Stamper& s) const override { s.branch_incidence(k_, a_, b_); }
     bool has_sources() const override { return true; }
+    bool sources_piecewise_linear() const override { return spec_.transient->piecewise_linear(); }
     void add_sources(const SourceContext& ctx, SourceVector& b) const override {
         if (ctx.operating_point && spec_.drives_displacement) return;
         b.add(k_, spec_.transient->nth_derivative(ctx.t, ctx.derivative));
@@ -49,6 +50,7 @@ public:
     const char* kind() const override { return kind_; }
     void stamp(Stamper&) const override {}
     bool has_sources() const override { return true; }
+    bool sources_piecewise_linear() const override { return spec_.transient->piecewise_linear(); }
     void add_sources(const SourceContext& ctx, SourceVector& b) const override {
         b.current(a_, b_, spec_.transient->nth_derivative(ctx.t, ctx.derivative));
     }

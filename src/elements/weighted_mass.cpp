@@ -15,6 +15,7 @@ public:
     void stamp(Stamper& s) const override { s.capacitance(node_, ground, m_); }
     void describe_topology(TopologyGraph& g) const override { g.capacitive(node_, ground, *this); }
     bool has_sources() const override { return true; }
+    bool sources_piecewise_linear() const override { return true; }  // constant
     // Constant in time: the same at the operating point and in a transient; no AC part.
     void add_sources(const SourceContext& ctx, SourceVector& b) const override {
         if (ctx.derivative == 0) b.add(node_, -m_ * g_);

@@ -18,6 +18,11 @@ public:
     explicit TranRecorderSink(MeasurementRecorder& recorder) : recorder_(recorder) {}
     void row(const SolutionView& s, const SourceContext& ctx) override { recorder_.row(s, ctx); }
     bool needs_rates() const override { return recorder_.needs_rates(); }
+    std::optional<ReadSet> reads(std::size_t unknowns) const override {
+        ReadSet reads(unknowns);
+        if (!recorder_.add_reads(reads)) return std::nullopt;
+        return reads;
+    }
 
 private:
     MeasurementRecorder& recorder_;

@@ -55,6 +55,13 @@ public:
         for (const auto& column : circuit_.outputs) r.push_back(column.probe->value(s, ctx));
         table_.rows.push_back(std::move(r));
     }
+    // As the CLI's sink: the modal integrator then runs where the CLI's would.
+    std::optional<ReadSet> reads(std::size_t unknowns) const override {
+        ReadSet reads(unknowns);
+        for (const auto& column : circuit_.outputs)
+            if (!column.probe->add_reads(reads)) return std::nullopt;
+        return reads;
+    }
 
 private:
     const Circuit& circuit_;

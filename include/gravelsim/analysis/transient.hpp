@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "gravelsim/circuit/analysis_spec.hpp"
+#include "gravelsim/circuit/probe.hpp"
 #include "gravelsim/mna/mna_system.hpp"
 
 namespace gravelsim {
@@ -17,6 +18,10 @@ public:
     virtual void row(const SolutionView& solution, const SourceContext& ctx) = 0;
     // False lets the integrator skip interpolating x'(t) for every row.
     [[nodiscard]] virtual bool needs_rates() const { return true; }
+    // The MNA unknowns (values and rates) its rows read, or nullopt when it
+    // may read any: the modal integrator computes only these, and leaves
+    // the others NaN.
+    [[nodiscard]] virtual std::optional<ReadSet> reads(std::size_t /*unknowns*/) const { return std::nullopt; }
 };
 
 struct TransientStats {

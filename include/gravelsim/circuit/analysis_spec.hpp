@@ -27,6 +27,11 @@ struct NodeInitialCondition {
 };
 
 enum class SolverChoice { automatic, dense, klu };
+// How a linear transient is integrated: `modal` integrates a time-invariant
+// network driven by piecewise-linear sources exactly, mode by mode
+// (modal_transient.hpp); `bdf` is IDAS; `automatic` takes the modal
+// integrator where it applies and its cost estimate is the lower.
+enum class IntegratorChoice { automatic, bdf, modal };
 
 // SPICE's abstol of 1 pA is meaningless for a force: a netlist with
 // mechanical components gets 1 uN unless .options sets abstol. Measured on
@@ -42,6 +47,7 @@ struct SolverOptions {
     bool abstol_given = false;
     double vntol = 1e-6;    // voltages (velocities)
     SolverChoice solver = SolverChoice::automatic;
+    IntegratorChoice integrator = IntegratorChoice::automatic;
     // Without .options maxsteps the limit grows with the run (see transient_support.cpp).
     long max_steps = 5'000'000;
     bool max_steps_given = false;

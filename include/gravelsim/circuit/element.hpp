@@ -91,6 +91,10 @@ public:
     [[nodiscard]] virtual const FrequencyTerms* frequency_terms() const { return nullptr; }
     [[nodiscard]] virtual bool has_sources() const { return false; }
     virtual void add_sources(const SourceContext& /*ctx*/, SourceVector& /*b*/) const {}
+    // The source terms are straight lines in time between the element's
+    // breakpoints (a DC, PULSE or PWL source, a constant weight), so the
+    // modal integrator can integrate them exactly.
+    [[nodiscard]] virtual bool sources_piecewise_linear() const { return !has_sources(); }
     virtual void add_breakpoints(double /*tstart*/, double /*tstop*/, std::vector<double>& /*out*/) const {}
     // The fastest repetition of the element's sources (Hz), 0 if none.
     [[nodiscard]] virtual double highest_frequency() const { return 0.0; }

@@ -88,6 +88,8 @@ public:
     // Throws comfort::SignalError for a comfort measure on an unusable signal.
     [[nodiscard]] Outcomes outcomes() const;
     [[nodiscard]] bool needs_rates() const;
+    // Marks what the measured signals read; false when a signal cannot say.
+    [[nodiscard]] bool add_reads(ReadSet& reads) const;
 
 private:
     const std::vector<Measurement>& measurements_;

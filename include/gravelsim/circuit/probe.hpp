@@ -10,6 +10,24 @@
 
 namespace gravelsim {
 
+// The unknowns something reads from a solution: 1 at each whose value
+// (values) or rate x' (rates) it reads.
+struct ReadSet {
+    explicit ReadSet(std::size_t unknowns) : values(unknowns, 0), rates(unknowns, 0) {}
+    std::vector<char> values, rates;
+    void value(Unknown u) {
+        if (u != ground) values[static_cast<std::size_t>(u)] = 1;
+    }
+    void rate(Unknown u) {
+        if (u != ground) rates[static_cast<std::size_t>(u)] = 1;
+    }
+};
+
+// Marks what element.current() reads; false when it cannot say. Exact for
+// an element whose current is linear in the unknowns and their rates
+// (every linear element), found by moving each one alone.
+bool add_current_reads(const Element& element, ReadSet& reads);
+
 // A quantity computed from the solution at an output instant.
 class Probe {
 public:
@@ -23,6 +41,8 @@ public:
     // The value can jump as the unknowns move (contact(), an expression
     // with a comparison): it has no derivative with respect to them there.
     [[nodiscard]] virtual bool may_jump() const { return false; }
+    // Marks the unknowns value() reads; false when it cannot say (then any may be).
+    [[nodiscard]] virtual bool add_reads(ReadSet& /*reads*/) const { return false; }
 };
 using ProbePtr = std::unique_ptr<Probe>;
 
@@ -32,6 +52,11 @@ public:
     VoltageProbe(Unknown a, Unknown b) : a_(a), b_(b) {}
     double value(const SolutionView& s, const SourceContext&) const override { return s.value(a_) - s.value(b_); }
     std::optional<std::pair<Unknown, Unknown>> voltage_terminals() const override { return std::pair{a_, b_}; }
+    bool add_reads(ReadSet& reads) const override {
+        reads.value(a_);
+        reads.value(b_);
+        return true;
+    }
 
 private:
     Unknown a_, b_;
@@ -45,6 +70,7 @@ public:
         return element_.current(s, ctx).value_or(0.0);
     }
     bool needs_rates() const override { return element_.current_needs_rates(); }
+    bool add_reads(ReadSet& reads) const override { return add_current_reads(element_, reads); }
 
 private:
     const Element& element_;
@@ -56,6 +82,11 @@ public:
     RateProbe(Unknown a, Unknown b) : a_(a), b_(b) {}
     double value(const SolutionView& s, const SourceContext&) const override { return s.rate(a_) - s.rate(b_); }
     bool needs_rates() const override { return true; }
+    bool add_reads(ReadSet& reads) const override {
+        reads.rate(a_);
+        reads.rate(b_);
+        return true;
+    }
 
 private:
     Unknown a_, b_;
@@ -71,6 +102,12 @@ public:
         return (s.value(a) - s.value(b)) * element_.current(s, ctx).value_or(0.0);
     }
     bool needs_rates() const override { return element_.current_needs_rates(); }
+    bool add_reads(ReadSet& reads) const override {
+        auto [a, b] = element_.terminals();
+        reads.value(a);
+        reads.value(b);
+        return add_current_reads(element_, reads);
+    }
 
 private:
     const Element& element_;
@@ -85,6 +122,10 @@ public:
         return (s.value(delta_) > 0) != open_ ? 1.0 : 0.0;
     }
     bool may_jump() const override { return true; }
+    bool add_reads(ReadSet& reads) const override {
+        reads.value(delta_);
+        return true;
+    }
 
 private:
     Unknown delta_;
@@ -110,6 +151,7 @@ public:
     double value(const SolutionView& s, const SourceContext& ctx) const override;
     bool needs_rates() const override;
     bool may_jump() const override;
+    bool add_reads(ReadSet& reads) const override;
 
 private:
     expr::Program program_;

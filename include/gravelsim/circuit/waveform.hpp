@@ -33,6 +33,9 @@ public:
     // The fastest repetition in the function (a SIN's frequency, a periodic
     // PULSE's 1/PER), 0 if none: a run's step budget grows with the cycles.
     [[nodiscard]] virtual double highest_frequency() const { return 0.0; }
+    // Straight between its breakpoints (DC, PULSE, PWL): the modal
+    // integrator then integrates the network it drives exactly.
+    [[nodiscard]] virtual bool piecewise_linear() const { return false; }
     // Written form for messages, e.g. "SIN(0 1 50)".
     [[nodiscard]] virtual std::string describe() const = 0;
 };

@@ -1,0 +1,76 @@
+#pragma once
+// Internal to the transient analysis: the modes of a linear DAE, for the
+// modal integrator (modal_transient.cpp).
+#include <complex>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+
+#include "gravelsim/mna/linear_dae.hpp"
+
+namespace gravelsim {
+
+// G x + C x' = f(t) with G nonsingular, written with s = G^-1 f and
+// Y = G^-1 C[:, d] over the unknowns d that have a derivative (q = x_d):
+//
+//     x = s - Y q'        and, on the rows d,   Mr q' + q = s_d,  Mr = Y[d, :].
+//
+// With Mr = U diag(mu) U^-1 and w = U^-1 q each mode obeys
+// mu_k w_k' + w_k = r_k(t), r = U^-1 s_d. Between source corners f is a
+// straight line, r = r_a + rho (t - a), and a mode with mu_k != 0
+// (lambda_k = -1/mu_k) is exactly
+//
+//     w_k = r_k - mu_k rho_k + dev_k,   dev_k' = lambda_k dev_k,
+//
+// a pure exponential; a mode with mu_k = 0 is algebraic, w_k = r_k. Since
+// U U^-1 = I the algebraic part of x needs no modes at all:
+//
+//     x  = (s - Y s_d') + Re(sum_k Z_k dev_k),   Z = -Y U diag(lambda),
+//     x' = s'           + Re(sum_k Z_k lambda_k dev_k).
+//
+// Only one mode of each complex-conjugate pair is kept, with twice its weight.
+class ModalDecomposition {
+public:
+    // nullptr, with the reason in `why_not`, where G is singular, Mr has no
+    // eigenvector basis good to `max_condition`, or a mode grows by more
+    // than e^max_growth over `span` (left to IDAS, whose error control sees it).
+    static std::unique_ptr<ModalDecomposition> compute(const LinearDae& dae, double span, std::string& why_not);
+
+    [[nodiscard]] std::size_t size() const { return n_; }
+    [[nodiscard]] std::size_t states() const { return d_.size(); }
+    [[nodiscard]] std::size_t modes() const { return lambda_.size(); }  // dynamic modes kept
+    [[nodiscard]] std::size_t oscillating() const { return oscillating_; }
+    [[nodiscard]] double condition() const { return condition_; }
+    [[nodiscard]] const std::vector<std::complex<double>>& lambda() const { return lambda_; }
+    [[nodiscard]] const std::vector<std::complex<double>>& mu() const { return mu_; }
+    [[nodiscard]] const std::vector<int>& state_unknowns() const { return d_; }
+
+    // s = G^-1 b for a right-hand side b (dense, size()).
+    [[nodiscard]] Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return lu_.solve(b); }
+    // Rows of Y for the given unknowns.
+    [[nodiscard]] Eigen::MatrixXd y_rows(const std::vector<int>& rows) const;
+    // Z rows for the given unknowns, weights folded in (rows x modes()).
+    [[nodiscard]] Eigen::MatrixXcd z_rows(const std::vector<int>& rows) const;
+    // U^-1 restricted to the kept dynamic modes (modes() x states()).
+    [[nodiscard]] const Eigen::MatrixXcd& inverse_modes() const { return u_inverse_; }
+    // U restricted to the kept dynamic modes, weights folded in (states() x modes()).
+    [[nodiscard]] const Eigen::MatrixXcd& weighted_modes() const { return u_weighted_; }
+    [[nodiscard]] const Eigen::MatrixXd& y() const { return y_; }
+
+private:
+    std::size_t n_ = 0;
+    std::vector<int> d_;
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu_;
+    Eigen::MatrixXd y_;                // n x m
+    Eigen::MatrixXcd u_weighted_;      // m x modes
+    Eigen::MatrixXcd u_inverse_;       // modes x m
+    std::vector<std::complex<double>> lambda_, mu_;
+    std::size_t oscillating_ = 0;
+    double condition_ = 0;
+};
+
+}  // namespace gravelsim

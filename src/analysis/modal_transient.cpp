@@ -1,0 +1,403 @@
+// The modal integrator: see modal_transient.hpp and modal_decomposition.hpp.
+#include "modal_transient.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "consistent_state.hpp"
+#include "gravelsim/analysis/simulation_error.hpp"
+#include "gravelsim/analysis/stop_request.hpp"
+#include "modal_decomposition.hpp"
+
+namespace gravelsim {
+namespace {
+
+using Complex = std::complex<double>;
+
+// The decomposition is dense: O(states^2) memory, O(states^3) time.
+constexpr std::size_t max_states = 3000;
+
+// Cost estimates for .options integrator=auto, in seconds, measured on this
+// project's 2-core reference machine: Eigen's real eigen-solver with
+// eigenvectors, 6.0 s for 1074 states (4.8e-9 s per states^3); a modal row,
+// ~1.5 ns per mode and term; an IDAS step of a linear network, ~48 ns per
+// unknown (the RLC mesh: 98 s for 1.89 million steps of 1074 unknowns),
+// taken at least once per row and some 40 times per source corner.
+constexpr double eigen_seconds_per_cube = 5e-9;
+constexpr double modal_seconds_per_term = 1.5e-9;
+constexpr double ida_seconds_per_unknown_step = 4.8e-8;
+constexpr double ida_steps_per_corner = 40.0;
+// Below this the modal run is taken regardless: either costs next to nothing.
+constexpr double negligible_seconds = 0.02;
+
+// The relative DAE residual of a checked row beyond which the run stops:
+// the decomposition lost the accuracy its condition number promised.
+constexpr double max_relative_residual = 1e-6;
+constexpr std::size_t residual_checks = 16;
+
+std::string structural_refusal(const MnaSystem& system, const TransientForm& form) {
+    if (form.reduced()) return "the network needs index reduction (a state fixed by sources)";
+    if (form.transformed()) return "the network has capacitors with no capacitor to ground";
+    const Circuit& circuit = system.circuit();
+    if (!circuit.integrands.empty()) return "x() or e() integrals are printed or measured";
+    for (const auto& e : circuit.elements()) {
+        if (e->delay_spec()) return fmt::format("{} is a delay line", e->name());
+        if (e->has_sources() && !e->sources_piecewise_linear())
+            return fmt::format("{}'s source is not piecewise linear in time", e->name());
+    }
+    std::size_t states = 0;
+    for (double d : form.dae().differential()) states += d != 0.0 ? 1 : 0;
+    if (states > max_states) return fmt::format("{} states (the dense decomposition stops at {})", states, max_states);
+    return {};
+}
+
+std::vector<int> marked(const std::vector<char>& flags) {
+    std::vector<int> out;
+    for (std::size_t i = 0; i < flags.size(); ++i)
+        if (flags[i] != 0) out.push_back(static_cast<int>(i));
+    return out;
+}
+
+// The sources' rows that are ever nonzero, and their values and slopes in
+// each segment (straight between corners: read at its middle).
+struct SourceSegments {
+    std::vector<double> bounds;  // 0, corners..., tstop
+    std::vector<int> rows;       // the rows of B(t) that are ever nonzero
+    double peak = 0.0;           // the largest |B_i(t)|, at the segments' ends
+};
+
+SourceSegments source_segments(const MnaSystem& system, double tstop) {
+    SourceSegments out;
+    out.bounds.push_back(0.0);
+    for (double c : system.breakpoints(0.0, tstop))
+        if (c > out.bounds.back() && c < tstop) out.bounds.push_back(c);
+    out.bounds.push_back(tstop);
+    std::vector<char> nonzero(system.size(), 0);
+    std::vector<double> value(system.size()), slope(system.size());
+    for (std::size_t s = 0; s + 1 < out.bounds.size(); ++s) {
+        const double mid = 0.5 * (out.bounds[s] + out.bounds[s + 1]);
+        const double half = 0.5 * (out.bounds[s + 1] - out.bounds[s]);
+        SourceContext ctx{mid, nullptr};
+        system.sources(ctx, value);
+        ctx.derivative = 1;
+        system.sources(ctx, slope);
+        for (std::size_t i = 0; i < value.size(); ++i) {
+            if (value[i] != 0.0 || slope[i] != 0.0) nonzero[i] = 1;
+            out.peak = std::max(out.peak, std::abs(value[i]) + half * std::abs(slope[i]));
+        }
+    }
+    out.rows = marked(nonzero);
+    return out;
+}
+
+class ModalRun {
+public:
+    ModalRun(const MnaSystem& system, const TransientForm& form, const AnalysisSpec& spec,
+             const ModalDecomposition& modes, SourceSegments segments, const ReadSet& reads, bool with_rates)
+        : system_(system), form_(form), spec_(spec), tran_(*spec.tran), modes_(modes), segments_(std::move(segments)),
+          value_rows_(marked(reads.values)), rate_rows_(with_rates ? marked(reads.rates) : std::vector<int>{}),
+          with_rates_(with_rates), n_(system.size()), k_(modes.modes()) {
+        const auto& d = modes_.state_unknowns();
+        const auto sources = static_cast<Eigen::Index>(segments_.rows.size());
+        Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n_), sources);
+        for (Eigen::Index j = 0; j < sources; ++j) unit(segments_.rows[static_cast<std::size_t>(j)], j) = 1.0;
+        x_sources_.resize(static_cast<Eigen::Index>(n_), sources);
+        for (Eigen::Index j = 0; j < sources; ++j) x_sources_.col(j) = modes_.solve(unit.col(j));
+        Eigen::MatrixXd x_states(static_cast<Eigen::Index>(d.size()), sources);
+        for (std::size_t k = 0; k < d.size(); ++k) x_states.row(static_cast<Eigen::Index>(k)) = x_sources_.row(d[k]);
+        to_modes_ = modes_.inverse_modes() * x_states.cast<Complex>();
+        auto rows_of = [&](const std::vector<int>& rows) {
+            Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), sources);
+            for (std::size_t r = 0; r < rows.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = x_sources_.row(rows[r]);
+            return out;
+        };
+        value_direct_ = rows_of(value_rows_);
+        value_through_states_ = modes_.y_rows(value_rows_) * x_states;
+        rate_direct_ = rows_of(rate_rows_);
+        split(modes_.z_rows(value_rows_), value_re_, value_im_);
+        Eigen::MatrixXcd z_rates = modes_.z_rows(rate_rows_);
+        for (std::size_t j = 0; j < k_; ++j) z_rates.col(static_cast<Eigen::Index>(j)) *= modes_.lambda()[j];
+        split(z_rates, rate_re_, rate_im_);
+        dev_re_.assign(k_, 0.0);
+        dev_im_.assign(k_, 0.0);
+        step_re_.resize(k_);
+        step_im_.resize(k_);
+        exponential(tran_.tstep, step_re_, step_im_);
+    }
+
+    TransientStats execute(const TransientStart& start, TransientSink& sink, const StopRequest* stop) {
+        stats_.linear_solver = "modal";
+        const std::vector<double> grid = output_grid(tran_);
+        const std::vector<double> held_row = operating_point_row(spec_, start);
+        ConsistentState consistent(system_, form_);
+        std::vector<double> z(n_), zdot(n_);
+        std::vector<int> jumped = consistent.restart(0.0, nullptr, start.x, z, zdot, start.charges);
+        if (!jumped.empty()) stats_.warnings.push_back(jump_warning(system_.circuit(), 0.0, jumped));
+        // w = U^-1 q at the start of each segment.
+        const auto& d = modes_.state_unknowns();
+        Eigen::VectorXcd q(static_cast<Eigen::Index>(d.size()));
+        for (std::size_t k = 0; k < d.size(); ++k) q(static_cast<Eigen::Index>(k)) = z[static_cast<std::size_t>(d[k])];
+        Eigen::VectorXcd w = modes_.inverse_modes() * q;
+
+        x_.assign(n_, std::numeric_limits<double>::quiet_NaN());
+        xdot_.assign(n_, std::numeric_limits<double>::quiet_NaN());
+        const std::vector<double> at_rest(n_, 0.0);
+        const std::size_t check_every = std::max<std::size_t>(1, grid.size() / residual_checks);
+        if (stop != nullptr) stop->note_span(tran_.tstop);
+        std::size_t next_row = 0;
+        const auto sources = static_cast<Eigen::Index>(segments_.rows.size());
+        Eigen::VectorXd f_start(sources), f_slope(sources);
+        std::vector<double> b_mid(n_), b_slope(n_);
+        const auto& bounds = segments_.bounds;
+        for (std::size_t s = 0; s + 1 < bounds.size(); ++s) {
+            const double a = bounds[s], end = bounds[s + 1];
+            const double mid = 0.5 * (a + end);
+            read_sources(mid, 0, b_mid);
+            read_sources(mid, 1, b_slope);
+            for (Eigen::Index j = 0; j < sources; ++j) {
+                const auto row = static_cast<std::size_t>(segments_.rows[static_cast<std::size_t>(j)]);
+                f_slope(j) = b_slope[row];
+                f_start(j) = b_mid[row] - (mid - a) * b_slope[row];
+            }
+            const Eigen::VectorXcd r = to_modes_ * f_start.cast<Complex>();
+            const Eigen::VectorXcd rho = to_modes_ * f_slope.cast<Complex>();
+            for (std::size_t k = 0; k < k_; ++k) {
+                const auto j = static_cast<Eigen::Index>(k);
+                const Complex dev = w(j) - r(j) + modes_.mu()[k] * rho(j);
+                dev_re_[k] = dev.real();
+                dev_im_[k] = dev.imag();
+            }
+            value_start_ = value_direct_ * f_start - value_through_states_ * f_slope;
+            value_slope_ = value_direct_ * f_slope;
+            rate_value_ = rate_direct_ * f_slope;
+            segment_start_ = a;
+            double t_dev = a;
+            const bool last = s + 2 == bounds.size();
+            for (; next_row < grid.size() && (grid[next_row] <= end + corner_tolerance(tran_.tstop) || last);
+                 ++next_row) {
+                const double t = grid[next_row];
+                advance(t - t_dev);
+                t_dev = t;
+                if (t <= 0.0 && !held_row.empty()) {
+                    sink.row(SolutionView{t, held_row, at_rest, {}}, SourceContext{t, nullptr});
+                } else {
+                    fill_row(t);
+                    sink.row(SolutionView{t, x_, with_rates_ ? std::span<const double>(xdot_) : std::span<const double>{},
+                                          {}},
+                             SourceContext{t, nullptr});
+                }
+                ++stats_.rows;
+                if (next_row % check_every == 0 || next_row + 1 == grid.size())
+                    check_residual(t, b_mid, b_slope, mid, f_start, f_slope);
+                if (next_row % 256 == 0) step_done(stop, t);
+            }
+            advance(end - t_dev);
+            for (std::size_t k = 0; k < k_; ++k) {
+                const auto j = static_cast<Eigen::Index>(k);
+                w(j) = Complex(dev_re_[k], dev_im_[k]) + r(j) + rho(j) * (end - a) - modes_.mu()[k] * rho(j);
+            }
+        }
+        stats_.notes.push_back(fmt::format(
+            "modal integrator: {} states, {} dynamic modes ({} oscillating pairs), eigenvector condition {:.1e}, "
+            "largest relative DAE residual of {} checked rows {:.1e}",
+            modes_.states(), k_ + modes_.oscillating(), modes_.oscillating(), modes_.condition(), checked_,
+            largest_residual_));
+        return stats_;
+    }
+
+private:
+    static void split(const Eigen::MatrixXcd& m, std::vector<std::vector<double>>& re,
+                      std::vector<std::vector<double>>& im) {
+        re.assign(static_cast<std::size_t>(m.rows()), std::vector<double>(static_cast<std::size_t>(m.cols())));
+        im = re;
+        for (Eigen::Index r = 0; r < m.rows(); ++r)
+            for (Eigen::Index c = 0; c < m.cols(); ++c) {
+                re[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)] = m(r, c).real();
+                im[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)] = m(r, c).imag();
+            }
+    }
+
+    void exponential(double tau, std::vector<double>& re, std::vector<double>& im) const {
+        for (std::size_t k = 0; k < k_; ++k) {
+            const Complex e = std::exp(modes_.lambda()[k] * tau);
+            re[k] = e.real();
+            im[k] = e.imag();
+        }
+    }
+
+    void read_sources(double t, int order, std::vector<double>& b) const {
+        SourceContext ctx{t, nullptr};
+        ctx.derivative = order;
+        system_.sources(ctx, b);
+    }
+
+    // dev <- exp(lambda tau) dev.
+    void advance(double tau) {
+        if (!(tau > 0.0)) return;
+        ++stats_.steps;
+        const double* er = step_re_.data();
+        const double* ei = step_im_.data();
+        if (std::abs(tau - tran_.tstep) > 1e-9 * tran_.tstep) {
+            other_re_.resize(k_);
+            other_im_.resize(k_);
+            exponential(tau, other_re_, other_im_);
+            er = other_re_.data();
+            ei = other_im_.data();
+        }
+        double* dr = dev_re_.data();
+        double* di = dev_im_.data();
+        for (std::size_t k = 0; k < k_; ++k) {
+            const double re = er[k] * dr[k] - ei[k] * di[k];
+            di[k] = er[k] * di[k] + ei[k] * dr[k];
+            dr[k] = re;
+        }
+    }
+
+    static double real_dot(const std::vector<double>& zr, const std::vector<double>& zi, const std::vector<double>& dr,
+                           const std::vector<double>& di) {
+        double sum = 0.0;
+        for (std::size_t k = 0; k < zr.size(); ++k) sum += zr[k] * dr[k] - zi[k] * di[k];
+        return sum;
+    }
+
+    void fill_row(double t) {
+        const double since = t - segment_start_;
+        for (std::size_t r = 0; r < value_rows_.size(); ++r) {
+            const auto j = static_cast<Eigen::Index>(r);
+            x_[static_cast<std::size_t>(value_rows_[r])] =
+                value_start_(j) + value_slope_(j) * since + real_dot(value_re_[r], value_im_[r], dev_re_, dev_im_);
+        }
+        for (std::size_t r = 0; r < rate_rows_.size(); ++r)
+            xdot_[static_cast<std::size_t>(rate_rows_[r])] =
+                rate_value_(static_cast<Eigen::Index>(r)) + real_dot(rate_re_[r], rate_im_[r], dev_re_, dev_im_);
+    }
+
+    // Every unknown at t, from the modes, and the DAE's residual there
+    // against the size of its terms: what the condition number promised.
+    void check_residual(double t, const std::vector<double>& b_mid, const std::vector<double>& b_slope, double mid,
+                        const Eigen::VectorXd& f_start, const Eigen::VectorXd& f_slope) {
+        const auto& d = modes_.state_unknowns();
+        Eigen::VectorXcd dev(static_cast<Eigen::Index>(k_)), dev_rate(static_cast<Eigen::Index>(k_)),
+            dev_accel(static_cast<Eigen::Index>(k_));
+        for (std::size_t k = 0; k < k_; ++k) {
+            const Complex lambda = modes_.lambda()[k];
+            dev(static_cast<Eigen::Index>(k)) = Complex(dev_re_[k], dev_im_[k]);
+            dev_rate(static_cast<Eigen::Index>(k)) = lambda * dev(static_cast<Eigen::Index>(k));
+            dev_accel(static_cast<Eigen::Index>(k)) = lambda * dev_rate(static_cast<Eigen::Index>(k));
+        }
+        const double since = t - segment_start_;
+        const Eigen::VectorXd s = x_sources_ * (f_start + since * f_slope);
+        const Eigen::VectorXd s_rate = x_sources_ * f_slope;
+        Eigen::VectorXd q_rate(static_cast<Eigen::Index>(d.size()));
+        const Eigen::VectorXd modal_rate = (modes_.weighted_modes() * dev_rate).real();
+        const Eigen::VectorXd modal_accel = (modes_.weighted_modes() * dev_accel).real();
+        for (std::size_t k = 0; k < d.size(); ++k) q_rate(static_cast<Eigen::Index>(k)) = s_rate(d[k]);
+        q_rate += modal_rate;
+        const Eigen::VectorXd x = s - modes_.y() * q_rate;
+        const Eigen::VectorXd xdot = s_rate - modes_.y() * modal_accel;
+        std::vector<double> residual(n_);
+        for (std::size_t i = 0; i < n_; ++i) residual[i] = b_mid[i] + (t - mid) * b_slope[i];
+        std::vector<double> xs(x.data(), x.data() + x.size()), xdots(xdot.data(), xdot.data() + xdot.size());
+        const double f_size = *std::max_element(residual.begin(), residual.end(),
+                                                [](double p, double q) { return std::abs(p) < std::abs(q); });
+        system_.dae().residual_from(xs, xdots, residual);
+        double largest = 0.0;
+        for (double v : residual) largest = std::max(largest, std::abs(v));
+        // Against the run's size, not the row's alone: a network at rest
+        // has only rounding in its terms.
+        const double scale = std::max(std::abs(f_size) + terms_size(xs, xdots), segments_.peak);
+        const double relative = scale > 0.0 ? largest / scale : 0.0;
+        ++checked_;
+        largest_residual_ = std::max(largest_residual_, relative);
+        if (!(relative <= max_relative_residual))
+            throw SimulationError(fmt::format("transient analysis (modal integrator) lost its accuracy at t = {:.9g} s: "
+                                              "the equations' residual is {:.1e} of their terms (eigenvector condition "
+                                              "{:.1e}); .options integrator=bdf integrates this network with IDAS",
+                                              t, relative, modes_.condition()),
+                                  t, "modal residual");
+    }
+
+    // The largest |G_ij x_j| and |C_ij x'_j|: the size of the equations' terms.
+    double terms_size(const std::vector<double>& x, const std::vector<double>& xdot) const {
+        const LinearDae& dae = system_.dae();
+        const auto& starts = dae.column_starts();
+        const auto& g = dae.g_values();
+        const auto& c = dae.c_values();
+        double size = 0.0;
+        for (std::size_t j = 0; j < n_; ++j)
+            for (int s = starts[j]; s < starts[j + 1]; ++s) {
+                const auto slot = static_cast<std::size_t>(s);
+                size = std::max({size, std::abs(g[slot] * x[j]), std::abs(c[slot] * xdot[j])});
+            }
+        return size;
+    }
+
+    const MnaSystem& system_;
+    const TransientForm& form_;
+    const AnalysisSpec& spec_;
+    const TranSpec& tran_;
+    const ModalDecomposition& modes_;
+    SourceSegments segments_;
+    std::vector<int> value_rows_, rate_rows_;
+    bool with_rates_;
+    std::size_t n_, k_;
+    Eigen::MatrixXd x_sources_;        // G^-1 on the source rows (n x sources)
+    Eigen::MatrixXcd to_modes_;        // U^-1 (G^-1 E_S)[d]: source values to r
+    Eigen::MatrixXd value_direct_, value_through_states_, rate_direct_;
+    std::vector<std::vector<double>> value_re_, value_im_, rate_re_, rate_im_;
+    std::vector<double> dev_re_, dev_im_, step_re_, step_im_, other_re_, other_im_;
+    Eigen::VectorXd value_start_, value_slope_, rate_value_;
+    double segment_start_ = 0.0;
+    std::vector<double> x_, xdot_;
+    std::size_t checked_ = 0;
+    double largest_residual_ = 0.0;
+    TransientStats stats_;
+};
+
+}  // namespace
+
+std::optional<TransientStats> integrate_modally(const MnaSystem& system, const TransientForm& form,
+                                                const AnalysisSpec& spec, const TransientStart& start,
+                                                TransientSink& sink, const StopRequest* stop, std::string& why_not) {
+    const IntegratorChoice choice = spec.options.integrator;
+    if (choice == IntegratorChoice::bdf) {
+        why_not = ".options integrator=bdf";
+        return std::nullopt;
+    }
+    why_not = structural_refusal(system, form);
+    if (!why_not.empty()) return std::nullopt;
+    std::optional<ReadSet> reads = sink.reads(system.size());
+    if (!reads) {
+        why_not = "the output may read any unknown";
+        return std::nullopt;
+    }
+    const TranSpec& tran = *spec.tran;
+    SourceSegments segments = source_segments(system, tran.tstop);
+    if (choice == IntegratorChoice::automatic) {
+        std::size_t states = 0;
+        for (double d : form.dae().differential()) states += d != 0.0 ? 1 : 0;
+        const double rows = std::floor((tran.tstop - tran.tstart) / tran.tstep) + 1.0;
+        const double read = static_cast<double>(marked(reads->values).size() +
+                                                (sink.needs_rates() ? marked(reads->rates).size() : 0));
+        const double m = static_cast<double>(states);
+        const double modal = eigen_seconds_per_cube * m * m * m + modal_seconds_per_term * m * (1.0 + 2.0 * read) * rows;
+        const double corners = static_cast<double>(segments.bounds.size() - 1);
+        const double ida = ida_seconds_per_unknown_step * static_cast<double>(system.size()) *
+                           (rows + ida_steps_per_corner * corners);
+        if (modal > negligible_seconds && modal > 0.5 * ida) {
+            why_not = fmt::format("IDAS is estimated to be cheaper ({:.2g} s against {:.2g} s)", ida, modal);
+            return std::nullopt;
+        }
+    }
+    std::unique_ptr<ModalDecomposition> modes = ModalDecomposition::compute(form.dae(), tran.tstop, why_not);
+    if (!modes) return std::nullopt;
+    ModalRun run(system, form, spec, *modes, std::move(segments), *reads, sink.needs_rates());
+    return run.execute(start, sink, stop);
+}
+
+}  // namespace gravelsim
