@@ -35,11 +35,13 @@ std::unique_ptr<ModalDecomposition> ModalDecomposition::compute(const LinearDae&
     auto out = std::unique_ptr<ModalDecomposition>(new ModalDecomposition());
     ModalDecomposition& m = *out;
     m.n_ = dae.size();
-    Eigen::SparseMatrix<double> g = dae.g_matrix();
+    m.sigma_ = 1.0 / span;
+    const Eigen::SparseMatrix<double> c = dae.c_matrix();
+    Eigen::SparseMatrix<double> g = dae.g_matrix() + m.sigma_ * c;
     g.makeCompressed();
     m.lu_.compute(g);
     if (m.lu_.info() != Eigen::Success) {
-        why_not = "G is singular (a node or loop with no DC solution)";
+        why_not = "G + C/tstop is singular (a mode growing as exp(t/tstop))";
         return nullptr;
     }
     const std::vector<double>& differential = dae.differential();
@@ -50,12 +52,11 @@ std::unique_ptr<ModalDecomposition> ModalDecomposition::compute(const LinearDae&
         why_not = "no states";
         return nullptr;
     }
-    const Eigen::SparseMatrix<double> c = dae.c_matrix();
     Eigen::MatrixXd c_states(static_cast<Eigen::Index>(m.n_), states);
     for (Eigen::Index k = 0; k < states; ++k) c_states.col(k) = c.col(m.d_[static_cast<std::size_t>(k)]);
     m.y_ = m.lu_.solve(c_states);
     if (m.lu_.info() != Eigen::Success || !m.y_.allFinite()) {
-        why_not = "G is singular (a node or loop with no DC solution)";
+        why_not = "G + C/tstop is singular (a mode growing as exp(t/tstop))";
         return nullptr;
     }
     // G^-1 of a nearly singular G shows in its product with G.
@@ -63,7 +64,7 @@ std::unique_ptr<ModalDecomposition> ModalDecomposition::compute(const LinearDae&
     for (Eigen::Index s = 0; s < g.nonZeros(); ++s) g_largest = std::max(g_largest, std::abs(g.valuePtr()[s]));
     const double g_size = g_largest * m.y_.cwiseAbs().maxCoeff();
     if ((g * m.y_ - c_states).cwiseAbs().maxCoeff() > 1e-9 * g_size) {
-        why_not = "G is too close to singular";
+        why_not = "G + C/tstop is too close to singular";
         return nullptr;
     }
     Eigen::MatrixXd reduced(states, states);
@@ -84,11 +85,14 @@ std::unique_ptr<ModalDecomposition> ModalDecomposition::compute(const LinearDae&
         return nullptr;
     }
     const double largest = mu.cwiseAbs().maxCoeff();
-    std::vector<Eigen::Index> kept;
+    std::vector<Eigen::Index> kept, algebraic;
     std::vector<double> weight;
     for (Eigen::Index k = 0; k < states; ++k) {
         const std::complex<double> value = mu(k);
-        if (std::abs(value) <= algebraic_mu * largest) continue;
+        if (std::abs(value) <= algebraic_mu * largest) {
+            algebraic.push_back(k);
+            continue;
+        }
         if (value.imag() != 0.0 && k + 1 < states && mu(k + 1) == std::conj(value)) {
             kept.push_back(k);
             weight.push_back(2.0);
@@ -104,7 +108,7 @@ std::unique_ptr<ModalDecomposition> ModalDecomposition::compute(const LinearDae&
     m.u_inverse_.resize(modes, states);
     for (Eigen::Index j = 0; j < modes; ++j) {
         const Eigen::Index k = kept[static_cast<std::size_t>(j)];
-        const std::complex<double> lambda = -1.0 / mu(k);
+        const std::complex<double> lambda = m.sigma_ - 1.0 / mu(k);
         if (lambda.real() * span > max_growth) {
             why_not = fmt::format("a mode grows as exp({:.3g} t)", lambda.real());
             return nullptr;
@@ -114,6 +118,9 @@ std::unique_ptr<ModalDecomposition> ModalDecomposition::compute(const LinearDae&
         m.u_weighted_.col(j) = weight[static_cast<std::size_t>(j)] * u.col(k);
         m.u_inverse_.row(j) = u_inverse.row(k);
     }
+    Eigen::MatrixXcd projector = Eigen::MatrixXcd::Zero(states, states);
+    for (Eigen::Index k : algebraic) projector += u.col(k) * u_inverse.row(k);
+    m.algebraic_projector_ = projector.real();
     return out;
 }
 
@@ -124,8 +131,8 @@ Eigen::MatrixXd ModalDecomposition::y_rows(const std::vector<int>& rows) const {
 }
 
 Eigen::MatrixXcd ModalDecomposition::z_rows(const std::vector<int>& rows) const {
-    Eigen::MatrixXcd out = -(y_rows(rows).cast<std::complex<double>>() * u_weighted_);
-    for (Eigen::Index j = 0; j < out.cols(); ++j) out.col(j) *= lambda_[static_cast<std::size_t>(j)];
+    Eigen::MatrixXcd out = y_rows(rows).cast<std::complex<double>>() * u_weighted_;
+    for (Eigen::Index j = 0; j < out.cols(); ++j) out.col(j) /= mu_[static_cast<std::size_t>(j)];
     return out;
 }
 

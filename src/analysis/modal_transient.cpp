@@ -95,6 +95,32 @@ SourceSegments source_segments(const MnaSystem& system, double tstop) {
     return out;
 }
 
+// phi1(z) = (e^z - 1)/z, accurate near 0 (series) and for large |z|.
+Complex phi1(Complex z) {
+    if (std::abs(z) < 0.5) {
+        Complex term = 1.0, sum = 1.0;
+        for (int k = 2; k <= 20; ++k) {
+            term *= z / static_cast<double>(k);
+            sum += term;
+        }
+        return sum;
+    }
+    return (std::exp(z) - 1.0) / z;
+}
+
+// phi2(z) = (e^z - 1 - z)/z^2.
+Complex phi2(Complex z) {
+    if (std::abs(z) < 0.5) {
+        Complex term = 0.5, sum = 0.5;
+        for (int k = 3; k <= 22; ++k) {
+            term *= z / static_cast<double>(k);
+            sum += term;
+        }
+        return sum;
+    }
+    return (std::exp(z) - 1.0 - z) / (z * z);
+}
+
 class ModalRun {
 public:
     ModalRun(const MnaSystem& system, const TransientForm& form, const AnalysisSpec& spec,
@@ -108,26 +134,30 @@ public:
         for (Eigen::Index j = 0; j < sources; ++j) unit(segments_.rows[static_cast<std::size_t>(j)], j) = 1.0;
         x_sources_.resize(static_cast<Eigen::Index>(n_), sources);
         for (Eigen::Index j = 0; j < sources; ++j) x_sources_.col(j) = modes_.solve(unit.col(j));
-        Eigen::MatrixXd x_states(static_cast<Eigen::Index>(d.size()), sources);
-        for (std::size_t k = 0; k < d.size(); ++k) x_states.row(static_cast<Eigen::Index>(k)) = x_sources_.row(d[k]);
-        to_modes_ = modes_.inverse_modes() * x_states.cast<Complex>();
+        x_states_.resize(static_cast<Eigen::Index>(d.size()), sources);
+        for (std::size_t k = 0; k < d.size(); ++k) x_states_.row(static_cast<Eigen::Index>(k)) = x_sources_.row(d[k]);
+        to_modes_ = modes_.inverse_modes() * x_states_.cast<Complex>();
         auto rows_of = [&](const std::vector<int>& rows) {
             Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), sources);
             for (std::size_t r = 0; r < rows.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = x_sources_.row(rows[r]);
             return out;
         };
         value_direct_ = rows_of(value_rows_);
-        value_through_states_ = modes_.y_rows(value_rows_) * x_states;
+        value_algebraic_ = modes_.y_rows(value_rows_) * (modes_.algebraic_projector() * x_states_);
         rate_direct_ = rows_of(rate_rows_);
+        rate_algebraic_ = modes_.y_rows(rate_rows_) * (modes_.algebraic_projector() * x_states_);
         split(modes_.z_rows(value_rows_), value_re_, value_im_);
-        Eigen::MatrixXcd z_rates = modes_.z_rows(rate_rows_);
+        rate_z_ = modes_.z_rows(rate_rows_);
+        Eigen::MatrixXcd z_rates = rate_z_;
         for (std::size_t j = 0; j < k_; ++j) z_rates.col(static_cast<Eigen::Index>(j)) *= modes_.lambda()[j];
         split(z_rates, rate_re_, rate_im_);
-        dev_re_.assign(k_, 0.0);
-        dev_im_.assign(k_, 0.0);
-        step_re_.resize(k_);
-        step_im_.resize(k_);
-        exponential(tran_.tstep, step_re_, step_im_);
+        lag_re_.assign(k_, 0.0);
+        lag_im_.assign(k_, 0.0);
+        rho_re_.assign(k_, 0.0);
+        rho_im_.assign(k_, 0.0);
+        r_re_.assign(k_, 0.0);
+        r_im_.assign(k_, 0.0);
+        propagator(tran_.tstep, step_);
     }
 
     TransientStats execute(const TransientStart& start, TransientSink& sink, const StopRequest* stop) {
@@ -138,11 +168,12 @@ public:
         std::vector<double> z(n_), zdot(n_);
         std::vector<int> jumped = consistent.restart(0.0, nullptr, start.x, z, zdot, start.charges);
         if (!jumped.empty()) stats_.warnings.push_back(jump_warning(system_.circuit(), 0.0, jumped));
-        // w = U^-1 q at the start of each segment.
         const auto& d = modes_.state_unknowns();
         Eigen::VectorXcd q(static_cast<Eigen::Index>(d.size()));
         for (std::size_t k = 0; k < d.size(); ++k) q(static_cast<Eigen::Index>(k)) = z[static_cast<std::size_t>(d[k])];
-        Eigen::VectorXcd w = modes_.inverse_modes() * q;
+        // The lags start as w - r(0+); later segments carry them on across
+        // each corner by the jump of r alone (w is continuous).
+        Eigen::VectorXcd lag = modes_.inverse_modes() * q;
 
         x_.assign(n_, std::numeric_limits<double>::quiet_NaN());
         xdot_.assign(n_, std::numeric_limits<double>::quiet_NaN());
@@ -151,7 +182,8 @@ public:
         if (stop != nullptr) stop->note_span(tran_.tstop);
         std::size_t next_row = 0;
         const auto sources = static_cast<Eigen::Index>(segments_.rows.size());
-        Eigen::VectorXd f_start(sources), f_slope(sources);
+        Eigen::VectorXd f_start(sources), f_end = Eigen::VectorXd::Zero(sources);
+        f_slope_.resize(sources);
         std::vector<double> b_mid(n_), b_slope(n_);
         const auto& bounds = segments_.bounds;
         for (std::size_t s = 0; s + 1 < bounds.size(); ++s) {
@@ -161,30 +193,44 @@ public:
             read_sources(mid, 1, b_slope);
             for (Eigen::Index j = 0; j < sources; ++j) {
                 const auto row = static_cast<std::size_t>(segments_.rows[static_cast<std::size_t>(j)]);
-                f_slope(j) = b_slope[row];
+                f_slope_(j) = b_slope[row];
                 f_start(j) = b_mid[row] - (mid - a) * b_slope[row];
             }
-            const Eigen::VectorXcd r = to_modes_ * f_start.cast<Complex>();
-            const Eigen::VectorXcd rho = to_modes_ * f_slope.cast<Complex>();
+            const Eigen::VectorXd jump = s == 0 ? Eigen::VectorXd(f_start) : Eigen::VectorXd(f_start - f_end);
+            lag -= to_modes_ * jump.cast<Complex>();
+            const Eigen::VectorXcd rho = to_modes_ * f_slope_.cast<Complex>();
+            r_start_ = to_modes_ * f_start.cast<Complex>();
             for (std::size_t k = 0; k < k_; ++k) {
                 const auto j = static_cast<Eigen::Index>(k);
-                const Complex dev = w(j) - r(j) + modes_.mu()[k] * rho(j);
-                dev_re_[k] = dev.real();
-                dev_im_[k] = dev.imag();
+                lag_re_[k] = lag(j).real();
+                lag_im_[k] = lag(j).imag();
+                rho_re_[k] = rho(j).real();
+                rho_im_[k] = rho(j).imag();
+                r_re_[k] = r_start_(j).real();
+                r_im_[k] = r_start_(j).imag();
             }
-            value_start_ = value_direct_ * f_start - value_through_states_ * f_slope;
-            value_slope_ = value_direct_ * f_slope;
-            rate_value_ = rate_direct_ * f_slope;
+            f_start_ = f_start;
+            rho_ = rho;
+            const double sigma = modes_.sigma();
+            const Eigen::MatrixXd value_through = value_direct_ + sigma * value_algebraic_;
+            value_start_ = value_through * f_start - value_algebraic_ * f_slope_;
+            value_slope_ = value_through * f_slope_;
+            rate_value_ = (rate_direct_ + sigma * rate_algebraic_) * f_slope_ +
+                          (rate_z_ * (sigma * r_start_ - rho)).real();
+            rate_slope_ = sigma * (rate_z_ * rho).real();
             segment_start_ = a;
-            double t_dev = a;
+            double t_lag = a;
             const bool last = s + 2 == bounds.size();
             for (; next_row < grid.size() && (grid[next_row] <= end + corner_tolerance(tran_.tstop) || last);
                  ++next_row) {
                 const double t = grid[next_row];
-                advance(t - t_dev);
-                t_dev = t;
-                if (t <= 0.0 && !held_row.empty()) {
-                    sink.row(SolutionView{t, held_row, at_rest, {}}, SourceContext{t, nullptr});
+                advance(t_lag - a, t - t_lag);
+                t_lag = t;
+                if (t <= 0.0) {
+                    // The start itself, as IDAS's runs have it: the operating point
+                    // at rest, or under UIC the consistent state and its rates.
+                    if (!held_row.empty()) sink.row(SolutionView{t, held_row, at_rest, {}}, SourceContext{t, nullptr});
+                    else sink.row(SolutionView{t, z, zdot, {}}, SourceContext{t, nullptr});
                 } else {
                     fill_row(t);
                     sink.row(SolutionView{t, x_, with_rates_ ? std::span<const double>(xdot_) : std::span<const double>{},
@@ -193,14 +239,12 @@ public:
                 }
                 ++stats_.rows;
                 if (next_row % check_every == 0 || next_row + 1 == grid.size())
-                    check_residual(t, b_mid, b_slope, mid, f_start, f_slope);
+                    check_residual(t, b_mid, b_slope, mid);
                 if (next_row % 256 == 0) step_done(stop, t);
             }
-            advance(end - t_dev);
-            for (std::size_t k = 0; k < k_; ++k) {
-                const auto j = static_cast<Eigen::Index>(k);
-                w(j) = Complex(dev_re_[k], dev_im_[k]) + r(j) + rho(j) * (end - a) - modes_.mu()[k] * rho(j);
-            }
+            advance(t_lag - a, end - t_lag);
+            for (std::size_t k = 0; k < k_; ++k) lag(static_cast<Eigen::Index>(k)) = Complex(lag_re_[k], lag_im_[k]);
+            f_end = f_start + (end - a) * f_slope_;
         }
         stats_.notes.push_back(fmt::format(
             "modal integrator: {} states, {} dynamic modes ({} oscillating pairs), eigenvector condition {:.1e}, "
@@ -211,6 +255,11 @@ public:
     }
 
 private:
+    // exp(z), tau phi1(z) and tau^2 phi2(z), z = lambda tau, of every mode.
+    struct Propagator {
+        std::vector<double> e_re, e_im, p_re, p_im, q_re, q_im;
+    };
+
     static void split(const Eigen::MatrixXcd& m, std::vector<std::vector<double>>& re,
                       std::vector<std::vector<double>>& im) {
         re.assign(static_cast<std::size_t>(m.rows()), std::vector<double>(static_cast<std::size_t>(m.cols())));
@@ -222,11 +271,23 @@ private:
             }
     }
 
-    void exponential(double tau, std::vector<double>& re, std::vector<double>& im) const {
+    void propagator(double tau, Propagator& p) const {
+        p.e_re.resize(k_);
+        p.e_im.resize(k_);
+        p.p_re.resize(k_);
+        p.p_im.resize(k_);
+        p.q_re.resize(k_);
+        p.q_im.resize(k_);
         for (std::size_t k = 0; k < k_; ++k) {
-            const Complex e = std::exp(modes_.lambda()[k] * tau);
-            re[k] = e.real();
-            im[k] = e.imag();
+            const Complex z = modes_.lambda()[k] * tau;
+            const Complex e = std::exp(z);
+            const Complex once = tau * phi1(z), twice = tau * tau * phi2(z);
+            p.e_re[k] = e.real();
+            p.e_im[k] = e.imag();
+            p.p_re[k] = once.real();
+            p.p_im[k] = once.imag();
+            p.q_re[k] = twice.real();
+            p.q_im[k] = twice.imag();
         }
     }
 
@@ -236,32 +297,43 @@ private:
         system_.sources(ctx, b);
     }
 
-    // dev <- exp(lambda tau) dev.
-    void advance(double tau) {
+    // lag <- exp(z) lag + tau phi1(z) h + tau^2 phi2(z) sigma rho, h = sigma r - rho
+    // at the step's start, `since` the segment's.
+    void advance(double since, double tau) {
         if (!(tau > 0.0)) return;
         ++stats_.steps;
-        const double* er = step_re_.data();
-        const double* ei = step_im_.data();
+        const Propagator* p = &step_;
         if (std::abs(tau - tran_.tstep) > 1e-9 * tran_.tstep) {
-            other_re_.resize(k_);
-            other_im_.resize(k_);
-            exponential(tau, other_re_, other_im_);
-            er = other_re_.data();
-            ei = other_im_.data();
+            propagator(tau, other_);
+            p = &other_;
         }
-        double* dr = dev_re_.data();
-        double* di = dev_im_.data();
+        const double sigma = modes_.sigma();
+        const double* er = p->e_re.data();
+        const double* ei = p->e_im.data();
+        const double* pr = p->p_re.data();
+        const double* pi = p->p_im.data();
+        const double* qr = p->q_re.data();
+        const double* qi = p->q_im.data();
+        const double* rr = rho_re_.data();
+        const double* ri = rho_im_.data();
+        const double* ar = r_re_.data();
+        const double* ai = r_im_.data();
+        double* lr = lag_re_.data();
+        double* li = lag_im_.data();
         for (std::size_t k = 0; k < k_; ++k) {
-            const double re = er[k] * dr[k] - ei[k] * di[k];
-            di[k] = er[k] * di[k] + ei[k] * dr[k];
-            dr[k] = re;
+            const double hr = sigma * (ar[k] + since * rr[k]) - rr[k];
+            const double hi = sigma * (ai[k] + since * ri[k]) - ri[k];
+            const double gr = sigma * rr[k], gi = sigma * ri[k];
+            const double re = er[k] * lr[k] - ei[k] * li[k] + (pr[k] * hr - pi[k] * hi) + (qr[k] * gr - qi[k] * gi);
+            li[k] = er[k] * li[k] + ei[k] * lr[k] + (pr[k] * hi + pi[k] * hr) + (qr[k] * gi + qi[k] * gr);
+            lr[k] = re;
         }
     }
 
-    static double real_dot(const std::vector<double>& zr, const std::vector<double>& zi, const std::vector<double>& dr,
-                           const std::vector<double>& di) {
+    static double real_dot(const std::vector<double>& zr, const std::vector<double>& zi, const std::vector<double>& lr,
+                           const std::vector<double>& li) {
         double sum = 0.0;
-        for (std::size_t k = 0; k < zr.size(); ++k) sum += zr[k] * dr[k] - zi[k] * di[k];
+        for (std::size_t k = 0; k < zr.size(); ++k) sum += zr[k] * lr[k] - zi[k] * li[k];
         return sum;
     }
 
@@ -270,36 +342,38 @@ private:
         for (std::size_t r = 0; r < value_rows_.size(); ++r) {
             const auto j = static_cast<Eigen::Index>(r);
             x_[static_cast<std::size_t>(value_rows_[r])] =
-                value_start_(j) + value_slope_(j) * since + real_dot(value_re_[r], value_im_[r], dev_re_, dev_im_);
+                value_start_(j) + value_slope_(j) * since + real_dot(value_re_[r], value_im_[r], lag_re_, lag_im_);
         }
-        for (std::size_t r = 0; r < rate_rows_.size(); ++r)
+        for (std::size_t r = 0; r < rate_rows_.size(); ++r) {
+            const auto j = static_cast<Eigen::Index>(r);
             xdot_[static_cast<std::size_t>(rate_rows_[r])] =
-                rate_value_(static_cast<Eigen::Index>(r)) + real_dot(rate_re_[r], rate_im_[r], dev_re_, dev_im_);
+                rate_value_(j) + rate_slope_(j) * since + real_dot(rate_re_[r], rate_im_[r], lag_re_, lag_im_);
+        }
     }
 
     // Every unknown at t, from the modes, and the DAE's residual there
     // against the size of its terms: what the condition number promised.
-    void check_residual(double t, const std::vector<double>& b_mid, const std::vector<double>& b_slope, double mid,
-                        const Eigen::VectorXd& f_start, const Eigen::VectorXd& f_slope) {
-        const auto& d = modes_.state_unknowns();
-        Eigen::VectorXcd dev(static_cast<Eigen::Index>(k_)), dev_rate(static_cast<Eigen::Index>(k_)),
-            dev_accel(static_cast<Eigen::Index>(k_));
-        for (std::size_t k = 0; k < k_; ++k) {
-            const Complex lambda = modes_.lambda()[k];
-            dev(static_cast<Eigen::Index>(k)) = Complex(dev_re_[k], dev_im_[k]);
-            dev_rate(static_cast<Eigen::Index>(k)) = lambda * dev(static_cast<Eigen::Index>(k));
-            dev_accel(static_cast<Eigen::Index>(k)) = lambda * dev_rate(static_cast<Eigen::Index>(k));
-        }
+    void check_residual(double t, const std::vector<double>& b_mid, const std::vector<double>& b_slope, double mid) {
+        // q' - sigma q and q'' - sigma q' from the lags, as the rows have them.
+        const double sigma = modes_.sigma();
         const double since = t - segment_start_;
-        const Eigen::VectorXd s = x_sources_ * (f_start + since * f_slope);
-        const Eigen::VectorXd s_rate = x_sources_ * f_slope;
-        Eigen::VectorXd q_rate(static_cast<Eigen::Index>(d.size()));
-        const Eigen::VectorXd modal_rate = (modes_.weighted_modes() * dev_rate).real();
-        const Eigen::VectorXd modal_accel = (modes_.weighted_modes() * dev_accel).real();
-        for (std::size_t k = 0; k < d.size(); ++k) q_rate(static_cast<Eigen::Index>(k)) = s_rate(d[k]);
-        q_rate += modal_rate;
+        Eigen::VectorXcd rate(static_cast<Eigen::Index>(k_)), accel(static_cast<Eigen::Index>(k_));
+        for (std::size_t k = 0; k < k_; ++k) {
+            const auto j = static_cast<Eigen::Index>(k);
+            const Complex lag(lag_re_[k], lag_im_[k]);
+            const Complex r = r_start_(j) + since * rho_(j);
+            rate(j) = -lag / modes_.mu()[k];
+            accel(j) = -(modes_.lambda()[k] * lag + sigma * r - rho_(j)) / modes_.mu()[k];
+        }
+        const Eigen::VectorXd f_now = f_start_ + since * f_slope_;
+        const Eigen::VectorXd s = x_sources_ * f_now;
+        const Eigen::VectorXd s_rate = x_sources_ * f_slope_;
+        const Eigen::VectorXd algebraic_rate = modes_.algebraic_projector() * (x_states_ * (f_slope_ - sigma * f_now));
+        const Eigen::VectorXd algebraic_accel = -sigma * (modes_.algebraic_projector() * (x_states_ * f_slope_));
+        const Eigen::VectorXd q_rate = (modes_.weighted_modes() * rate).real() + algebraic_rate;
+        const Eigen::VectorXd q_accel = (modes_.weighted_modes() * accel).real() + algebraic_accel;
         const Eigen::VectorXd x = s - modes_.y() * q_rate;
-        const Eigen::VectorXd xdot = s_rate - modes_.y() * modal_accel;
+        const Eigen::VectorXd xdot = s_rate - modes_.y() * q_accel;
         std::vector<double> residual(n_);
         for (std::size_t i = 0; i < n_; ++i) residual[i] = b_mid[i] + (t - mid) * b_slope[i];
         std::vector<double> xs(x.data(), x.data() + x.size()), xdots(xdot.data(), xdot.data() + xdot.size());
@@ -312,14 +386,58 @@ private:
         // has only rounding in its terms.
         const double scale = std::max(std::abs(f_size) + terms_size(xs, xdots), segments_.peak);
         const double relative = scale > 0.0 ? largest / scale : 0.0;
+        // x = s - Y q' is the small difference of large vectors where G^-1
+        // amplifies (a slow mode's quasi-static value under a steep source,
+        // the rate of a 37 kH inductor's current): each equation is allowed
+        // the rounding of the magnitudes its terms are computed from,
+        // amplified by the basis.
+        // The terms each lag-derived rate is the difference of (lambda = sigma - 1/mu
+        // cancels to nothing on a pure integrator).
+        Eigen::VectorXd rate_terms(static_cast<Eigen::Index>(k_)), accel_terms(static_cast<Eigen::Index>(k_));
+        for (std::size_t k = 0; k < k_; ++k) {
+            const auto j = static_cast<Eigen::Index>(k);
+            const double inverse_mu = 1.0 / std::abs(modes_.mu()[k]);
+            const double lag = std::abs(Complex(lag_re_[k], lag_im_[k]));
+            rate_terms(j) = lag * inverse_mu;
+            accel_terms(j) = ((sigma + inverse_mu) * lag + sigma * std::abs(r_start_(j) + since * rho_(j)) +
+                              std::abs(rho_(j))) * inverse_mu;
+        }
+        const Eigen::VectorXd rate_size = modes_.weighted_modes().cwiseAbs() * rate_terms + algebraic_rate.cwiseAbs();
+        const Eigen::VectorXd accel_size = modes_.weighted_modes().cwiseAbs() * accel_terms + algebraic_accel.cwiseAbs();
+        const Eigen::VectorXd x_size = s.cwiseAbs() + modes_.y().cwiseAbs() * rate_size;
+        const Eigen::VectorXd xdot_size = s_rate.cwiseAbs() + modes_.y().cwiseAbs() * accel_size;
+        const double amplification = 1e3 * std::numeric_limits<double>::epsilon() * modes_.condition();
+        const std::vector<double> allowed = row_sizes(x_size, xdot_size);
+        // Far below any tolerance a run is given (SPICE's abstol is 1e-12 A).
+        const double floor = 1e-3 * std::min(spec_.options.abstol, spec_.options.vntol);
+        bool within = true;
+        for (std::size_t i = 0; i < n_; ++i)
+            within = within && std::abs(residual[i]) <= max_relative_residual * scale + amplification * allowed[i] + floor;
         ++checked_;
         largest_residual_ = std::max(largest_residual_, relative);
-        if (!(relative <= max_relative_residual))
+        if (!within)
             throw SimulationError(fmt::format("transient analysis (modal integrator) lost its accuracy at t = {:.9g} s: "
                                               "the equations' residual is {:.1e} of their terms (eigenvector condition "
                                               "{:.1e}); .options integrator=bdf integrates this network with IDAS",
                                               t, relative, modes_.condition()),
                                   t, "modal residual");
+    }
+
+    // sum_j |G_ij| x_j + |C_ij| xdot_j of magnitudes, row by row.
+    std::vector<double> row_sizes(const Eigen::VectorXd& x, const Eigen::VectorXd& xdot) const {
+        const LinearDae& dae = system_.dae();
+        const auto& starts = dae.column_starts();
+        const auto& rows = dae.row_indices();
+        const auto& g = dae.g_values();
+        const auto& c = dae.c_values();
+        std::vector<double> out(n_, 0.0);
+        for (std::size_t j = 0; j < n_; ++j)
+            for (int s = starts[j]; s < starts[j + 1]; ++s) {
+                const auto slot = static_cast<std::size_t>(s);
+                out[static_cast<std::size_t>(rows[slot])] += std::abs(g[slot]) * x(static_cast<Eigen::Index>(j)) +
+                                                              std::abs(c[slot]) * xdot(static_cast<Eigen::Index>(j));
+            }
+        return out;
     }
 
     // The largest |G_ij x_j| and |C_ij x'_j|: the size of the equations' terms.
@@ -347,11 +465,16 @@ private:
     bool with_rates_;
     std::size_t n_, k_;
     Eigen::MatrixXd x_sources_;        // G^-1 on the source rows (n x sources)
+    Eigen::MatrixXd x_states_;         // its rows d
     Eigen::MatrixXcd to_modes_;        // U^-1 (G^-1 E_S)[d]: source values to r
-    Eigen::MatrixXd value_direct_, value_through_states_, rate_direct_;
+    Eigen::MatrixXd value_direct_, value_algebraic_, rate_direct_, rate_algebraic_;
+    Eigen::MatrixXcd rate_z_;
     std::vector<std::vector<double>> value_re_, value_im_, rate_re_, rate_im_;
-    std::vector<double> dev_re_, dev_im_, step_re_, step_im_, other_re_, other_im_;
-    Eigen::VectorXd value_start_, value_slope_, rate_value_;
+    std::vector<double> lag_re_, lag_im_, rho_re_, rho_im_, r_re_, r_im_;
+    Eigen::VectorXcd r_start_, rho_;
+    Propagator step_, other_;
+    Eigen::VectorXd f_start_, f_slope_ = Eigen::VectorXd::Zero(0);
+    Eigen::VectorXd value_start_, value_slope_, rate_value_, rate_slope_;
     double segment_start_ = 0.0;
     std::vector<double> x_, xdot_;
     std::size_t checked_ = 0;
