@@ -19,6 +19,10 @@ constexpr double algebraic_mu = 1e-11;
 // 1e9 leaves ~1e-7 of the signals' size, well inside any tolerance asked.
 constexpr double max_condition = 1e9;
 
+// Eigen's solver is backward stable: its eigenpairs reproduce Mr to a few
+// hundred ulps; anything worse is a failure.
+constexpr double max_backward_error = 1e-11;
+
 // A mode growing by more than e^30 over the run is left to IDAS.
 constexpr double max_growth = 30.0;
 
@@ -77,6 +81,15 @@ std::unique_ptr<ModalDecomposition> ModalDecomposition::compute(const LinearDae&
     }
     const Eigen::VectorXcd mu = eigen.eigenvalues();
     const Eigen::MatrixXcd u = eigen.eigenvectors();
+    // The backward error of the decomposition, which the condition number
+    // then amplifies: what the modal sums inherit.
+    const Eigen::MatrixXcd defect = reduced.cast<std::complex<double>>() * u - u * mu.asDiagonal();
+    const double scale = reduced.norm() * u.norm();
+    if (!(defect.norm() <= max_backward_error * scale)) {
+        why_not = fmt::format("the eigenvectors do not reproduce the network (backward error {:.1e})",
+                              defect.norm() / scale);
+        return nullptr;
+    }
     Eigen::PartialPivLU<Eigen::MatrixXcd> factor(u);
     const Eigen::MatrixXcd u_inverse = factor.inverse();
     m.condition_ = one_norm(u) * one_norm(u_inverse);
@@ -124,14 +137,8 @@ std::unique_ptr<ModalDecomposition> ModalDecomposition::compute(const LinearDae&
     return out;
 }
 
-Eigen::MatrixXd ModalDecomposition::y_rows(const std::vector<int>& rows) const {
-    Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), y_.cols());
-    for (std::size_t r = 0; r < rows.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = y_.row(rows[r]);
-    return out;
-}
-
-Eigen::MatrixXcd ModalDecomposition::z_rows(const std::vector<int>& rows) const {
-    Eigen::MatrixXcd out = y_rows(rows).cast<std::complex<double>>() * u_weighted_;
+Eigen::MatrixXcd ModalDecomposition::z_of(const Eigen::MatrixXd& combination) const {
+    Eigen::MatrixXcd out = (combination * y_).cast<std::complex<double>>() * u_weighted_;
     for (Eigen::Index j = 0; j < out.cols(); ++j) out.col(j) /= mu_[static_cast<std::size_t>(j)];
     return out;
 }

@@ -58,10 +58,9 @@ public:
 
     // s = G~^-1 b for a right-hand side b (dense, size()).
     [[nodiscard]] Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return lu_.solve(b); }
-    // Rows of Y for the given unknowns.
-    [[nodiscard]] Eigen::MatrixXd y_rows(const std::vector<int>& rows) const;
-    // Z rows for the given unknowns, weights folded in (rows x modes()).
-    [[nodiscard]] Eigen::MatrixXcd z_rows(const std::vector<int>& rows) const;
+    // Z = A Y U diag(1/mu) of a combination A of the unknowns (rows x size()),
+    // weights folded in (rows x modes()).
+    [[nodiscard]] Eigen::MatrixXcd z_of(const Eigen::MatrixXd& combination) const;
     // U^-1 restricted to the kept dynamic modes (modes() x states()).
     [[nodiscard]] const Eigen::MatrixXcd& inverse_modes() const { return u_inverse_; }
     // U restricted to the kept dynamic modes, weights folded in (states() x modes()).
