@@ -98,30 +98,19 @@ SourceSegments source_segments(const MnaSystem& system, SourceTerms& terms, std:
     return out;
 }
 
-// phi1(z) = (e^z - 1)/z, accurate near 0 (series) and for large |z|.
-Complex phi1(Complex z) {
+// phi_p(z) = sum_k z^k / (k + p)! for p = 1, 2: (e^z - 1)/z and
+// (e^z - 1 - z)/z^2, by their series near 0 where the closed forms cancel.
+Complex phi(int p, Complex z) {
     if (std::abs(z) < 0.5) {
-        Complex term = 1.0, sum = 1.0;
-        for (int k = 2; k <= 20; ++k) {
-            term *= z / static_cast<double>(k);
+        Complex term = p == 1 ? 1.0 : 0.5, sum = term;
+        for (int k = 1; k <= 20; ++k) {
+            term *= z / static_cast<double>(k + p);
             sum += term;
         }
         return sum;
     }
-    return (std::exp(z) - 1.0) / z;
-}
-
-// phi2(z) = (e^z - 1 - z)/z^2.
-Complex phi2(Complex z) {
-    if (std::abs(z) < 0.5) {
-        Complex term = 0.5, sum = 0.5;
-        for (int k = 3; k <= 22; ++k) {
-            term *= z / static_cast<double>(k);
-            sum += term;
-        }
-        return sum;
-    }
-    return (std::exp(z) - 1.0 - z) / (z * z);
+    const Complex e = std::exp(z);
+    return p == 1 ? (e - 1.0) / z : (e - 1.0 - z) / (z * z);
 }
 
 class ModalRun {
@@ -302,7 +291,7 @@ private:
         for (std::size_t k = 0; k < k_; ++k) {
             const Complex z = modes_.lambda()[k] * tau;
             const Complex e = std::exp(z);
-            const Complex once = tau * phi1(z), twice = tau * tau * phi2(z);
+            const Complex once = tau * phi(1, z), twice = tau * tau * phi(2, z);
             p.e_re[k] = e.real();
             p.e_im[k] = e.imag();
             p.p_re[k] = once.real();
