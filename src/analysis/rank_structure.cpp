@@ -51,6 +51,35 @@ SparseVec cleaned(const std::vector<int>& index, const Eigen::VectorXd& v) {
     return out;
 }
 
+// Null vectors of network matrices are mostly exact small combinations (a
+// cutset's node equations, the nodes a floating group moves together),
+// which the equilibrated LU finds only to the relative accuracy its scales
+// allow: beside a pivot 6e5 times smaller an entry of 1 came out 1 + 6e-11
+// (difftest seed 91108: 40 uF and 70 pF in a loop with a source), and the
+// coupling that left in the combined equations hid an index-2 constraint.
+// An entry (of the vector scaled to largest 1) within 1e-8 of a multiple of
+// 1/64 is put on it, where the vector stays as much a null vector of `m`
+// (m v = 0) as computed.
+Eigen::VectorXd snapped(const Eigen::MatrixXd& m, const Eigen::VectorXd& computed) {
+    const double largest = computed.cwiseAbs().maxCoeff();
+    if (!(largest > 0.0)) return computed;
+    const Eigen::VectorXd v = computed / largest;
+    Eigen::VectorXd s = v;
+    bool moved = false;
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+        const double on_grid = std::round(v[i] * 64.0) / 64.0;
+        if (on_grid != v[i] && std::abs(on_grid - v[i]) <= 1e-8) {
+            s[i] = on_grid;
+            moved = true;
+        }
+    }
+    if (!moved) return v;
+    const double magnitude = (m.cwiseAbs() * s.cwiseAbs()).maxCoeff();
+    const double rounding = 64.0 * std::numeric_limits<double>::epsilon() * static_cast<double>(m.cols()) * magnitude;
+    const double before = (m * v).cwiseAbs().maxCoeff();
+    return (m * s).cwiseAbs().maxCoeff() <= std::max(before, rounding) ? s : v;
+}
+
 void analyse_dense(const Eigen::MatrixXd& block, const Block& where, RankStructure& out) {
     const Eigen::Index r = block.rows(), c = block.cols();
     Eigen::VectorXd row_scale(r), col_scale(c);
@@ -85,12 +114,13 @@ void analyse_dense(const Eigen::MatrixXd& block, const Block& where, RankStructu
     if (rank < c) {
         Eigen::MatrixXd kernel = lu.kernel();
         for (Eigen::Index k = 0; k < kernel.cols(); ++k)
-            out.right_null.push_back(cleaned(where.cols, col_scale.cwiseProduct(kernel.col(k))));
+            out.right_null.push_back(cleaned(where.cols, snapped(block, col_scale.cwiseProduct(kernel.col(k)))));
     }
     if (rank < r) {
         Eigen::MatrixXd kernel = lu_t.kernel();
         for (Eigen::Index k = 0; k < kernel.cols(); ++k)
-            out.left_null.push_back(cleaned(where.rows, row_scale.cwiseProduct(kernel.col(k))));
+            out.left_null.push_back(
+                cleaned(where.rows, snapped(block.transpose(), row_scale.cwiseProduct(kernel.col(k)))));
     }
 }
 
