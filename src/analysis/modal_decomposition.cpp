@@ -34,18 +34,19 @@ double one_norm(const Eigen::MatrixXcd& m) {
 
 }  // namespace
 
-std::unique_ptr<ModalDecomposition> ModalDecomposition::compute(const LinearDae& dae, double span,
+std::unique_ptr<ModalDecomposition> ModalDecomposition::compute(const LinearDae& dae, double sigma, double span,
                                                                 std::string& why_not) {
     auto out = std::unique_ptr<ModalDecomposition>(new ModalDecomposition());
     ModalDecomposition& m = *out;
     m.n_ = dae.size();
-    m.sigma_ = 1.0 / span;
+    m.sigma_ = sigma;
     const Eigen::SparseMatrix<double> c = dae.c_matrix();
     Eigen::SparseMatrix<double> g = dae.g_matrix() + m.sigma_ * c;
     g.makeCompressed();
     m.lu_.compute(g);
     if (m.lu_.info() != Eigen::Success) {
-        why_not = "G + C/tstop is singular (a mode growing as exp(t/tstop))";
+        why_not = sigma == 0.0 ? "G is singular (a node or loop with no DC solution)"
+                               : "G + C/tstop is singular (a mode growing as exp(t/tstop))";
         return nullptr;
     }
     const std::vector<double>& differential = dae.differential();
@@ -60,7 +61,8 @@ std::unique_ptr<ModalDecomposition> ModalDecomposition::compute(const LinearDae&
     for (Eigen::Index k = 0; k < states; ++k) c_states.col(k) = c.col(m.d_[static_cast<std::size_t>(k)]);
     m.y_ = m.lu_.solve(c_states);
     if (m.lu_.info() != Eigen::Success || !m.y_.allFinite()) {
-        why_not = "G + C/tstop is singular (a mode growing as exp(t/tstop))";
+        why_not = sigma == 0.0 ? "G is singular (a node or loop with no DC solution)"
+                               : "G + C/tstop is singular (a mode growing as exp(t/tstop))";
         return nullptr;
     }
     // G^-1 of a nearly singular G shows in its product with G.
@@ -68,7 +70,7 @@ std::unique_ptr<ModalDecomposition> ModalDecomposition::compute(const LinearDae&
     for (Eigen::Index s = 0; s < g.nonZeros(); ++s) g_largest = std::max(g_largest, std::abs(g.valuePtr()[s]));
     const double g_size = g_largest * m.y_.cwiseAbs().maxCoeff();
     if ((g * m.y_ - c_states).cwiseAbs().maxCoeff() > 1e-9 * g_size) {
-        why_not = "G + C/tstop is too close to singular";
+        why_not = sigma == 0.0 ? "G is too close to singular" : "G + C/tstop is too close to singular";
         return nullptr;
     }
     Eigen::MatrixXd reduced(states, states);
@@ -82,12 +84,21 @@ std::unique_ptr<ModalDecomposition> ModalDecomposition::compute(const LinearDae&
     const Eigen::VectorXcd mu = eigen.eigenvalues();
     const Eigen::MatrixXcd u = eigen.eigenvectors();
     // The backward error of the decomposition, which the condition number
-    // then amplifies: what the modal sums inherit.
-    const Eigen::MatrixXcd defect = reduced.cast<std::complex<double>>() * u - u * mu.asDiagonal();
-    const double scale = reduced.norm() * u.norm();
-    if (!(defect.norm() <= max_backward_error * scale)) {
+    // then amplifies: what the modal sums inherit. Measured on a few fixed
+    // mixtures of the eigenvectors (a defect in any one shows in them all)
+    // at O(states^2), not the O(states^3) of the full product.
+    Eigen::MatrixXcd mixtures(states, 4);
+    for (Eigen::Index c = 0; c < 4; ++c)
+        for (Eigen::Index k = 0; k < states; ++k)
+            mixtures(k, c) = std::complex<double>(std::cos(0.7 * static_cast<double>(k * (c + 1)) + 0.3 * c),
+                                                  std::sin(1.3 * static_cast<double>(k + c)));
+    const Eigen::MatrixXcd moved = u * mixtures;
+    const Eigen::MatrixXcd defect = reduced.cast<std::complex<double>>() * moved - u * (mu.asDiagonal() * mixtures);
+    const double scale = reduced.norm() * moved.norm();
+    m.backward_error_ = scale > 0.0 ? defect.norm() / scale : 0.0;
+    if (!(m.backward_error_ <= max_backward_error)) {
         why_not = fmt::format("the eigenvectors do not reproduce the network (backward error {:.1e})",
-                              defect.norm() / scale);
+                              m.backward_error_);
         return nullptr;
     }
     Eigen::PartialPivLU<Eigen::MatrixXcd> factor(u);

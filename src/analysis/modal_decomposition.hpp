@@ -14,9 +14,9 @@
 
 namespace gravelsim {
 
-// G x + C x' = f(t), shifted by sigma = 1/tstop so that neither a singular
-// G (a floating node, a pure integrator) nor a mode far slower than the run
-// makes the quasi-static terms huge: with G~ = G + sigma C, s = G~^-1 f,
+// G x + C x' = f(t), shifted by sigma (0, or 1/tstop so that neither a
+// singular G, a floating node or a pure integrator, nor a mode far slower
+// than the run makes the quasi-static terms huge): with G~ = G + sigma C, s = G~^-1 f,
 // d the unknowns that have a derivative (q = x_d) and Y = G~^-1 C[:, d],
 //
 //     x = s - Y (q' - sigma q)   and, on the rows d,  Mr (q' - sigma q) + q = s_d,  Mr = Y[d, :].
@@ -41,10 +41,11 @@ namespace gravelsim {
 // Only one mode of each complex-conjugate pair is kept, with twice its weight.
 class ModalDecomposition {
 public:
-    // nullptr, with the reason in `why_not`, where G + C/span is singular, Mr has no
+    // nullptr, with the reason in `why_not`, where G + sigma C is singular, Mr has no
     // eigenvector basis good to `max_condition`, or a mode grows by more
     // than e^max_growth over `span` (left to IDAS, whose error control sees it).
-    static std::unique_ptr<ModalDecomposition> compute(const LinearDae& dae, double span, std::string& why_not);
+    static std::unique_ptr<ModalDecomposition> compute(const LinearDae& dae, double sigma, double span,
+                                                       std::string& why_not);
 
     [[nodiscard]] std::size_t size() const { return n_; }
     [[nodiscard]] double sigma() const { return sigma_; }
@@ -52,6 +53,8 @@ public:
     [[nodiscard]] std::size_t modes() const { return lambda_.size(); }  // dynamic modes kept
     [[nodiscard]] std::size_t oscillating() const { return oscillating_; }
     [[nodiscard]] double condition() const { return condition_; }
+    // |Mr U - U diag(mu)| / (|Mr| |U|), Frobenius norms.
+    [[nodiscard]] double backward_error() const { return backward_error_; }
     [[nodiscard]] const std::vector<std::complex<double>>& lambda() const { return lambda_; }
     [[nodiscard]] const std::vector<std::complex<double>>& mu() const { return mu_; }
     [[nodiscard]] const std::vector<int>& state_unknowns() const { return d_; }
@@ -81,6 +84,7 @@ private:
     std::vector<std::complex<double>> lambda_, mu_;
     std::size_t oscillating_ = 0;
     double condition_ = 0;
+    double backward_error_ = 0;
 };
 
 }  // namespace gravelsim
