@@ -427,6 +427,58 @@ TransientStats run_modes(const MnaSystem& system, const TransientForm& form, con
     return stats;
 }
 
+// Why IDAS is to be preferred by the cost estimates (empty where the modal
+// integrator is the cheaper or costs next to nothing).
+std::string cheaper_with_ida(const MnaSystem& system, const TransientForm& form, const TranSpec& tran,
+                             const SourceSegments& segments, std::size_t read) {
+    std::size_t states = 0;
+    for (double d : form.dae().differential()) states += d != 0.0 ? 1 : 0;
+    const double rows = std::floor((tran.tstop - tran.tstart) / tran.tstep) + 1.0;
+    const double m = static_cast<double>(states);
+    const double modal = eigen_seconds_per_cube * m * m * m +
+                         modal_seconds_per_term * m * (1.0 + 2.0 * static_cast<double>(read)) * rows;
+    const double corners = static_cast<double>(segments.bounds.size() - 1);
+    const double ida =
+        ida_seconds_per_unknown_step * static_cast<double>(system.size()) * (rows + ida_steps_per_corner * corners);
+    if (modal <= negligible_seconds || modal <= 0.5 * ida) return {};
+    return fmt::format("IDAS is estimated to be cheaper ({:.2g} s against {:.2g} s)", ida, modal);
+}
+
+// The read unknowns (values, rates) each shift is to compute: index 0 for
+// sigma = 0, 1 for sigma = 1/tstop. Each goes to the shift whose
+// quasi-static values over the run are the smaller (the modal sums cancel
+// down to the signal from them): sigma = 0 gives the DC solution, exact for
+// a network that rests at its operating point, where 1/tstop left a 0.79 mA
+// source's inductor 2.4e-8 A off (difftest seed 142); sigma = 1/tstop keeps
+// a mode far slower than the run harmless, where the DC share of a 1434 H
+// inductor is 0.05 A and its current 1.6e-11 A (seed 91325).
+struct ShiftShares {
+    std::vector<int> values[2], rates[2];
+};
+
+std::optional<ShiftShares> share_by_shift(const TransientForm& form, const SourceSegments& segments,
+                                          const double (&shifts)[2], const std::vector<int>& value_rows,
+                                          const std::vector<int>& rate_rows) {
+    const std::optional<Eigen::MatrixXd> responses[2] = {shifted_responses(form.dae(), shifts[0], segments),
+                                                         shifted_responses(form.dae(), shifts[1], segments)};
+    if (!responses[1]) return std::nullopt;
+    ShiftShares out;
+    auto share = [&](const std::vector<int>& rows, bool slopes, std::vector<int>* to) {
+        if (!responses[0]) {
+            to[1] = rows;
+            return;
+        }
+        const Eigen::MatrixXd read = reading(form, rows);
+        const Eigen::VectorXd at_dc = quasi_static_sizes(read, *responses[0], segments, slopes);
+        const Eigen::VectorXd at_shift = quasi_static_sizes(read, *responses[1], segments, slopes);
+        for (std::size_t r = 0; r < rows.size(); ++r)
+            to[at_dc(static_cast<Eigen::Index>(r)) <= at_shift(static_cast<Eigen::Index>(r)) ? 0 : 1].push_back(rows[r]);
+    };
+    share(value_rows, false, out.values);
+    share(rate_rows, true, out.rates);
+    return out;
+}
+
 }  // namespace
 
 std::optional<TransientStats> integrate_modally(const MnaSystem& system, const TransientForm& form,
@@ -450,75 +502,39 @@ std::optional<TransientStats> integrate_modally(const MnaSystem& system, const T
     const std::vector<int> value_rows = marked(reads->values);
     const std::vector<int> rate_rows = sink.needs_rates() ? marked(reads->rates) : std::vector<int>{};
     if (choice == IntegratorChoice::automatic) {
-        std::size_t states = 0;
-        for (double d : form.dae().differential()) states += d != 0.0 ? 1 : 0;
-        const double rows = std::floor((tran.tstop - tran.tstart) / tran.tstep) + 1.0;
-        const double read = static_cast<double>(value_rows.size() + rate_rows.size());
-        const double m = static_cast<double>(states);
-        const double modal = eigen_seconds_per_cube * m * m * m + modal_seconds_per_term * m * (1.0 + 2.0 * read) * rows;
-        const double corners = static_cast<double>(segments.bounds.size() - 1);
-        const double ida = ida_seconds_per_unknown_step * static_cast<double>(system.size()) *
-                           (rows + ida_steps_per_corner * corners);
-        if (modal > negligible_seconds && modal > 0.5 * ida) {
-            why_not = fmt::format("IDAS is estimated to be cheaper ({:.2g} s against {:.2g} s)", ida, modal);
-            return std::nullopt;
-        }
+        why_not = cheaper_with_ida(system, form, tran, segments, value_rows.size() + rate_rows.size());
+        if (!why_not.empty()) return std::nullopt;
     }
-    // Two shifts, each unknown read from the one whose quasi-static values
-    // are the smaller over the run (the modal sums cancel down to the signal
-    // from them): sigma = 0 (the DC solution: exact for a network that rests
-    // at its operating point, where 1/tstop left a 0.79 mA source's inductor
-    // 2.4e-8 A off, difftest seed 142) and sigma = 1/tstop (a mode far slower
-    // than the run, where the DC solution of a 1434 H inductor is 0.05 A and
-    // its current 1.6e-11 A, seed 91325).
     const double shifts[2] = {0.0, 1.0 / tran.tstop};
-    std::vector<int> values_of[2], rates_of[2];
-    {
-        std::optional<Eigen::MatrixXd> responses[2] = {shifted_responses(form.dae(), shifts[0], segments),
-                                                       shifted_responses(form.dae(), shifts[1], segments)};
-        if (!responses[0] && !responses[1]) {
-            why_not = "G + C/tstop is singular (a mode growing as exp(t/tstop))";
-            return std::nullopt;
-        }
-        auto split_by_size = [&](const std::vector<int>& rows, bool slopes, std::vector<int>* to) {
-            if (!responses[0] || !responses[1]) {
-                to[responses[0] ? 0 : 1] = rows;
-                return;
-            }
-            const Eigen::MatrixXd read = reading(form, rows);
-            const Eigen::VectorXd at_dc = quasi_static_sizes(read, *responses[0], segments, slopes);
-            const Eigen::VectorXd at_shift = quasi_static_sizes(read, *responses[1], segments, slopes);
-            for (std::size_t r = 0; r < rows.size(); ++r)
-                to[at_dc(static_cast<Eigen::Index>(r)) <= at_shift(static_cast<Eigen::Index>(r)) ? 0 : 1].push_back(rows[r]);
-        };
-        split_by_size(value_rows, false, values_of);
-        split_by_size(rate_rows, true, rates_of);
+    std::optional<ShiftShares> shares = share_by_shift(form, segments, shifts, value_rows, rate_rows);
+    if (!shares) {
+        why_not = "G + C/tstop is singular (a mode growing as exp(t/tstop))";
+        return std::nullopt;
     }
-    // The shifted decomposition always (its quasi-static values are bounded
-    // by 1/tstop); the unshifted one where some unknown is read from it, and
-    // only if it keeps every dynamic mode: without the shift a mode 1e13
-    // times slower than the others (a 650 Gohm path) put the fast ones below
-    // the algebraic threshold (difftest seed 637).
+    // The shifted decomposition always; the unshifted one where some unknown
+    // is read from it, and only if it keeps every dynamic mode: without the
+    // shift a mode 1e13 times slower than the others (a 650 Gohm path) put
+    // the fast ones below the algebraic threshold (difftest seed 637).
     std::unique_ptr<ModalDecomposition> shifted = ModalDecomposition::compute(form.dae(), shifts[1], tran.tstop, why_not);
     if (!shifted) return std::nullopt;
     std::unique_ptr<ModalDecomposition> dc;
-    if (!values_of[0].empty() || !rates_of[0].empty()) {
+    if (!shares->values[0].empty() || !shares->rates[0].empty()) {
         std::string why_dc;
         dc = ModalDecomposition::compute(form.dae(), shifts[0], tran.tstop, why_dc);
         const auto dynamic = [](const ModalDecomposition& m) { return m.modes() + m.oscillating(); };
         if (!dc || dynamic(*dc) != dynamic(*shifted)) {
             dc.reset();
-            values_of[1].insert(values_of[1].end(), values_of[0].begin(), values_of[0].end());
-            rates_of[1].insert(rates_of[1].end(), rates_of[0].begin(), rates_of[0].end());
-            std::sort(values_of[1].begin(), values_of[1].end());
-            std::sort(rates_of[1].begin(), rates_of[1].end());
+            for (auto* pair : {&shares->values, &shares->rates}) {
+                (*pair)[1].insert((*pair)[1].end(), (*pair)[0].begin(), (*pair)[0].end());
+                std::sort((*pair)[1].begin(), (*pair)[1].end());
+            }
         }
     }
     std::vector<ModalRun> runs;
     runs.reserve(2);
-    if (dc) runs.emplace_back(form, tran, *dc, segments, std::move(values_of[0]), std::move(rates_of[0]));
-    if (!dc || !values_of[1].empty() || !rates_of[1].empty())
-        runs.emplace_back(form, tran, *shifted, segments, std::move(values_of[1]), std::move(rates_of[1]));
+    if (dc) runs.emplace_back(form, tran, *dc, segments, std::move(shares->values[0]), std::move(shares->rates[0]));
+    if (!dc || !shares->values[1].empty() || !shares->rates[1].empty())
+        runs.emplace_back(form, tran, *shifted, segments, std::move(shares->values[1]), std::move(shares->rates[1]));
     return run_modes(system, form, spec, start, segments, runs, sink, stop);
 }
 
