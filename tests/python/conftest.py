@@ -11,9 +11,11 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 
 # A damped oscillator with 3e6 rows, several seconds of integration: long
-# enough to interrupt, to watch progress and to see the CLI's progress line.
+# enough to interrupt, to watch progress and to see the CLI's progress line
+# (shown after a second). Driven at 20 kHz: at 1 kHz the whole run took
+# 0.85 s on the reference machine, and the progress tests depended on its load.
 LONG_RUN = """long run
-V1 in 0 SIN(0 1 1k)
+V1 in 0 SIN(0 1 20k)
 R1 in a 10
 L1 a b 1m
 C1 b 0 1u
