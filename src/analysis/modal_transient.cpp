@@ -141,6 +141,9 @@ std::optional<Eigen::MatrixXd> shifted_responses(const LinearDae& dae, double si
     lu.compute(g);
     if (lu.info() != Eigen::Success) return std::nullopt;
     const auto sources = static_cast<Eigen::Index>(segments.rows.size());
+    // No sources (a network started from its IC= alone): nothing to solve,
+    // and Eigen's supernodal solve reads an empty right-hand side's (0, 0).
+    if (sources == 0) return Eigen::MatrixXd(g.rows(), 0);
     Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(g.rows(), sources);
     for (Eigen::Index j = 0; j < sources; ++j) unit(segments.rows[static_cast<std::size_t>(j)], j) = 1.0;
     Eigen::MatrixXd out = lu.solve(unit);
