@@ -67,6 +67,7 @@ nb::dict to_python(RunResult&& r) {
     out["ac"] = optional_table(r.ac);
     out["psd"] = optional_table(r.psd);
     out["modes"] = optional_table(r.modes);
+    out["dc"] = optional_table(r.dc);
     nb::list meas;
     for (const auto& m : r.measurements) meas.append(nb::make_tuple(m.name, m.value));
     out["meas"] = meas;

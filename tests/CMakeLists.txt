@@ -49,7 +49,9 @@ add_test(NAME ModelChecks.CorrectNetlists_CheckWithoutAWarning
                  --allow "golden/am_source.cir:AM's PHASEC (10) is ignored"
                  --allow "golden/peer_suite_forms.cir:is not modelled by gravelsim"
                  --allow "golden/peer_suite_forms.cir:of ngspice's .disto analysis"
-                 --allow "golden/peer_suite_forms.cir:a zero resistance is taken as 1 mOhm")
+                 --allow "golden/peer_suite_forms.cir:a zero resistance is taken as 1 mOhm"
+                 --allow "golden/dialect_options_text.cir:after the number is not read"
+                 --allow "golden/dialect_control_only.cir:in a .control block is not run by gravelsim")
 add_test(NAME ModelChecks.NodeNameTypos_CaughtInAtLeast95PercentOfThoseThatChangeTheResult
          COMMAND ${PROJECT_SOURCE_DIR}/tools/mutation_typos --binary $<TARGET_FILE:gravelsim> --min-rate 95
                  ${PROJECT_SOURCE_DIR}/netlists/quarter_car.net ${PROJECT_SOURCE_DIR}/netlists/halfcar_wheels_linear.net)

@@ -13,8 +13,8 @@ the same rows, bit for bit, as `gravelsim run` writes to CSV.
 from __future__ import annotations
 
 from ._core import Diagnostic, NetlistError, SimulationError, __version__
-from ._results import (AcResult, AxisValue, Comfort, OperatingPoint, PsdResult, Result, Seat, Sensitivities,
-                       TotalValue)
+from ._results import (AcResult, AxisValue, Comfort, DcResult, OperatingPoint, PsdResult, Result, Seat,
+                       Sensitivities, TotalValue)
 from ._netlist import (GravelsimWarning, Netlist, comfort, load, loads, overall_total_value, run, seat, sweep,
                        total_value)
 
@@ -22,6 +22,7 @@ __all__ = [
     "AcResult",
     "AxisValue",
     "Comfort",
+    "DcResult",
     "Diagnostic",
     "GravelsimWarning",
     "Netlist",

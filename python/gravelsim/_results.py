@@ -67,6 +67,15 @@ class PsdResult(_Table):
         return self._values[:, 0]
 
 
+class DcResult(_Table):
+    """The .dc table: the swept sources' values first (headed by their names), then the .print dc columns."""
+
+    @property
+    def sweep(self) -> np.ndarray:
+        """The first (inner) source's value at each point."""
+        return self._values[:, 0]
+
+
 class OperatingPoint(dict):
     """The .op values by name: {"v(1)": ..., "i(r1)": ...}."""
 
@@ -76,7 +85,7 @@ class Result(_Table):
 
     result.time and result["zc"] are the .print tran columns (numpy views),
     result.meas the .meas results by name (NaN where one failed; .meas psd
-    among them), and .op, .ac, .psd and .modes the other analyses the
+    among them), and .op, .dc, .ac, .psd and .modes the other analyses the
     netlist runs (None otherwise).
     """
 
@@ -92,6 +101,7 @@ class Result(_Table):
         self.ac: Optional[AcResult] = AcResult(raw["ac"]) if raw["ac"] is not None else None
         self.psd: Optional[PsdResult] = PsdResult(raw["psd"]) if raw.get("psd") is not None else None
         self.modes: Optional[_Table] = _Table(raw["modes"]) if raw["modes"] is not None else None
+        self.dc: Optional[DcResult] = DcResult(raw["dc"]) if raw.get("dc") is not None else None
 
     @property
     def time(self) -> np.ndarray:
@@ -101,7 +111,7 @@ class Result(_Table):
         parts = []
         if self._has_tran:
             parts.append(f"tran: {len(self)} rows x {len(self.columns) - 1} columns")
-        for name in ("op", "ac", "psd", "modes"):
+        for name in ("op", "dc", "ac", "psd", "modes"):
             if getattr(self, name) is not None:
                 parts.append(name)
         if self.meas:

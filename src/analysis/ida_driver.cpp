@@ -315,7 +315,7 @@ public:
     // sources (inputs set from outside) may change there.
     void begin_stepped(const TransientStart& start, TransientSink& sink, bool stop_at_rows) {
         stop_at_rows_ = stop_at_rows;
-        begin(start, {0.0}, sink, nullptr);
+        begin(start, {start.time}, sink, nullptr);
     }
     void advance_to(double t, TransientSink& sink) {
         grid_.push_back(t);
@@ -327,15 +327,23 @@ public:
 private:
     void begin(const TransientStart& start, std::vector<double> grid, TransientSink& sink, const StopRequest* stop) {
         const std::vector<double>& x0 = start.x;
+        const double t0 = start.time;
         grid_ = std::move(grid);
         breakpoints_ = sys_.breakpoints(0.0, tran_.tstop);
         stop_is_source_corner_ = corner_at_stop(sys_, tran_.tstop);
-        held_row_ = operating_point_row(spec_, start);
+        // A resumed run's first row is its state reached, not an operating point at rest.
+        if (t0 == 0.0) held_row_ = operating_point_row(spec_, start);
         set_newton_floor();
         // Delayed sources read the initial state while it is made consistent.
-        if (!history_.empty()) history_.record(0.0, x0, std::vector<double>(n0_, 0.0));
-        restart(0.0, x0, start.charges);
-        record_history(0.0, y_.data(), yp_.data());
+        if (!history_.empty()) {
+            if (t0 != 0.0)
+                throw SimulationError("a network with delay lines cannot resume after its values change: the new run "
+                                      "would not have the delayed signals' history");
+            history_.record(0.0, x0, std::vector<double>(n0_, 0.0));
+        }
+        restart(t0, x0, start.charges);
+        record_history(t0, y_.data(), yp_.data());
+        previous_restart_ = t0;
 
         // IDA clones its work vectors from y and y': they carry the norm.
         if (settings_.max_norm) {
@@ -344,7 +352,7 @@ private:
         }
         void* mem = ida_.get();
         check(IDASetErrHandlerFn(mem, error_handler, &state_), "IDASetErrHandlerFn");
-        check(IDAInit(mem, residual_callback, 0.0, y_.get(), yp_.get()), "IDAInit");
+        check(IDAInit(mem, residual_callback, t0, y_.get(), yp_.get()), "IDAInit");
         check(IDASetUserData(mem, &state_), "IDASetUserData");
         rtol_ = spec_.options.reltol * ida_rtol_per_reltol;
         state_.influence = problem_.influence(max_influence_entries);
@@ -388,6 +396,8 @@ private:
             roots_found_.assign(problem_.root_count(), 0);
         }
         if (quadratures_ > 0) {
+            // A resumed run's integrals go on from where they were.
+            if (start.integrals.size() == quadratures_) std::copy(start.integrals.begin(), start.integrals.end(), q_.data().begin());
             check(IDAQuadInit(mem, quadrature_callback, q_.get()), "IDAQuadInit");
             // The integrals (displacements, energies) have an error test of
             // their own: without it a free mass under a constant force, whose
@@ -401,14 +411,14 @@ private:
                   "IDAQuadSStolerances");
             check(IDASetQuadErrCon(mem, SUNTRUE), "IDASetQuadErrCon");
         }
-        check(IDASetInitStep(mem, initial_step(0.0)), "IDASetInitStep");
+        check(IDASetInitStep(mem, initial_step(t0)), "IDASetInitStep");
 
         if (stop != nullptr) stop->note_span(tran_.tstop);
-        throw_if_stopped(stop, 0.0);
-        while (next_row_ < grid_.size() && grid_[next_row_] <= 0.0) emit_current(sink, 0.0);
+        throw_if_stopped(stop, t0);
+        while (next_row_ < grid_.size() && grid_[next_row_] <= t0) emit_current(sink, t0);
 
-        next_break_ = 0;
-        set_stop(0.0, next_break_);
+        next_break_ = t0 == 0.0 ? 0 : next_corner_after(breakpoints_, 0, t0, tran_.tstop);
+        set_stop(t0, next_break_);
     }
 
     void advance(TransientSink& sink, const StopRequest* stop) {
@@ -475,6 +485,10 @@ private:
                                                "update{}",
                                                newton_->refreshes(), newton_->refreshes() == 1 ? "" : "s",
                                                newton_->limited(), newton_->limited() == 1 ? "" : "s"));
+        if (unprojected_rows_ > 0)
+            stats_.notes.push_back(fmt::format("{} output row{} between steps kept the integrator's interpolant: the "
+                                               "algebraic equations' Newton did not converge there",
+                                               unprojected_rows_, unprojected_rows_ == 1 ? "" : "s"));
         if (jump_count_ > 1)
             stats_.warnings.push_back(fmt::format("the sources forced state jumps at {} instants in all (see above)",
                                                   jump_count_));
@@ -809,11 +823,16 @@ private:
         // A nonlinear network's projection reads the states' rates.
         const bool rates_read = sink.needs_rates() || !problem_.constant_jacobian();
         if (rates_read) check(IDAGetDky(ida_.get(), at, 1, out_rate_.get()), "IDAGetDky");
-        if (!problem_.project(at, &history_, out_.data(), problem_.constant_jacobian() ? std::span<const double>{} : out_rate_.data()))
-            throw SimulationError(fmt::format("transient analysis failed at t = {:.9g} s: the algebraic equations have "
-                                              "no solution near the integrated state",
-                                              at),
-                                  at, "the algebraic equations have no solution near the integrated state");
+        // A row between steps is the interpolant projected onto the
+        // algebraic equations. Where that Newton does not converge (a
+        // floating subnetwork held by junction leakage is ill-conditioned far
+        // beyond the rounding it can reach) the interpolant stands: the
+        // integrator's steps on either side met the equations and its error test.
+        interpolant_.assign(out_.data().begin(), out_.data().end());
+        if (!problem_.project(at, &history_, out_.data(), problem_.constant_jacobian() ? std::span<const double>{} : out_rate_.data())) {
+            std::copy(interpolant_.begin(), interpolant_.end(), out_.data().begin());
+            ++unprojected_rows_;
+        }
         std::span<const double> rates;
         if (sink.needs_rates()) {
             problem_.project_rates(at, &history_, out_.data(), out_rate_.data());
@@ -930,6 +949,8 @@ private:
     double previous_restart_ = 0.0;
     long max_steps_ = 0;
     int jump_count_ = 0;
+    std::vector<double> interpolant_;
+    long unprojected_rows_ = 0;
     double rtol_ = 0;
     std::vector<double> base_atol_, floor_, peaks_, tuned_peaks_, tested_, time_scale_;
     std::vector<bool> read_by_laws_;

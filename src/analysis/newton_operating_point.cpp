@@ -32,8 +32,8 @@ struct Outcome {
 class NewtonSolver {
 public:
     NewtonSolver(const MnaSystem& system, NonlinearDae* shared, const std::vector<NodeInitialCondition>& held,
-                 double hold_resistance = 0.0)
-        : system_(system), hold_conductance_(hold_resistance > 0.0 ? 1.0 / hold_resistance : 0.0), owned_(shared == nullptr ? std::make_unique<NonlinearDae>(system) : nullptr),
+                 double hold_resistance = 0.0, std::span<const SweptSource> swept = {})
+        : system_(system), swept_(swept), hold_conductance_(hold_resistance > 0.0 ? 1.0 / hold_resistance : 0.0), owned_(shared == nullptr ? std::make_unique<NonlinearDae>(system) : nullptr),
           dae_(shared != nullptr ? *shared : *owned_), options_(system.circuit().analysis.options) {
         const std::size_t n = dae_.size();
         matrix_.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
@@ -198,6 +198,7 @@ private:
         SourceContext ctx;
         ctx.t = t;
         ctx.operating_point = true;
+        ctx.swept = swept_;
         try {
             dae_.residual(ctx, x, {}, r, scale);
         } catch (const NonlinearNetworkError& e) {
@@ -246,6 +247,7 @@ private:
     }
 
     const MnaSystem& system_;
+    std::span<const SweptSource> swept_;
     // A soft hold's Norton conductance (0: the holds replace their node's row).
     double hold_conductance_;
     std::unique_ptr<NonlinearDae> owned_;
@@ -382,8 +384,8 @@ constexpr int max_mode_passes = 20;
 
 std::vector<double> solve_newton_operating_point(const MnaSystem& system, double t, std::vector<double> guess,
                                                  NonlinearDae* dae, const std::vector<NodeInitialCondition>& held,
-                                                 double hold_resistance) try {
-    NewtonSolver solver(system, dae, held, hold_resistance);
+                                                 double hold_resistance, std::span<const SweptSource> swept) try {
+    NewtonSolver solver(system, dae, held, hold_resistance, swept);
     if (guess.empty()) {
         guess.assign(solver.size(), 0.0);
         solver.dae().initial_guess(guess);
@@ -395,7 +397,7 @@ std::vector<double> solve_newton_operating_point(const MnaSystem& system, double
             for (const auto& n : nodesets) guess[static_cast<std::size_t>(n.node)] = n.value;
             std::vector<NodeInitialCondition> pinned = nodesets;
             pinned.insert(pinned.end(), held.begin(), held.end());
-            NewtonSolver pinned_solver(system, dae, pinned);
+            NewtonSolver pinned_solver(system, dae, pinned, 0.0, swept);
             try {
                 guess = solve_once(pinned_solver, t, guess);
             } catch (const SimulationError&) {

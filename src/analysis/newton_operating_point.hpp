@@ -21,9 +21,11 @@ namespace gravelsim {
 // transient starts from them). `held`: the .ic nodes, each fixed at its
 // value (its KCL row replaced by the hold's equation), or with
 // `hold_resistance` > 0 tied to it by that resistance (ngspice's Norton hold).
+// `swept`: a .dc point's sources at their swept values (SourceContext::swept).
 std::vector<double> solve_newton_operating_point(const MnaSystem& system, double t, std::vector<double> guess,
                                                  NonlinearDae* dae = nullptr,
                                                  const std::vector<NodeInitialCondition>& held = {},
-                                                 double hold_resistance = 0.0);
+                                                 double hold_resistance = 0.0,
+                                                 std::span<const SweptSource> swept = {});
 
 }  // namespace gravelsim

@@ -88,7 +88,7 @@ struct OperatingPointSolve {
 };
 
 OperatingPointSolve solve_with_holds(const MnaSystem& system, const std::vector<NodeInitialCondition>& held, double t,
-                                     double eps) {
+                                     double eps, std::span<const SweptSource> swept = {}) {
     const auto n = static_cast<Eigen::Index>(system.size());
     const auto m = static_cast<Eigen::Index>(held.size());
     std::vector<Eigen::Triplet<double>> triplets;
@@ -119,7 +119,9 @@ OperatingPointSolve solve_with_holds(const MnaSystem& system, const std::vector<
     out.a.makeCompressed();
 
     std::vector<double> b_all(static_cast<std::size_t>(n + m), 0.0);
-    system.sources(SourceContext{t, nullptr, true}, std::span<double>(b_all.data(), static_cast<std::size_t>(n)));
+    SourceContext ctx{t, nullptr, true};
+    ctx.swept = swept;
+    system.sources(ctx, std::span<double>(b_all.data(), static_cast<std::size_t>(n)));
     for (Eigen::Index k = 0; k < m; ++k) b_all[static_cast<std::size_t>(n + k)] = held[static_cast<std::size_t>(k)].value;
     Eigen::Map<Eigen::VectorXd> b(b_all.data(), n + m);
 
@@ -274,6 +276,21 @@ HeldOperatingPoint solve_held_operating_point(const MnaSystem& system, const std
     }
     throw SimulationError(fmt::format("the DC operating point is singular; the network does not determine {}",
                                       singular_culprits(hard.a, system.circuit())));
+}
+
+std::vector<double> solve_swept_operating_point(const MnaSystem& system, std::span<const SweptSource> swept,
+                                                std::vector<double> guess) {
+    if (system.is_nonlinear()) {
+        try {
+            return solve_newton_operating_point(system, 0.0, std::move(guess), nullptr, {}, 0.0, swept);
+        } catch (const NonlinearNetworkError& e) {
+            throw SimulationError(e.what());
+        }
+    }
+    OperatingPointSolve solved = solve_with_holds(system, {}, 0.0, 0.0, swept);
+    if (solved.ok) return std::move(solved.x);
+    throw SimulationError(fmt::format("the DC operating point is singular; the network does not determine {}",
+                                      singular_culprits(solved.a, system.circuit())));
 }
 
 namespace {

@@ -99,4 +99,18 @@ std::unique_ptr<SteppedTransient> start_stepped_transient(const MnaSystem& syste
     }
 }
 
+std::unique_ptr<SteppedTransient> resume_stepped_transient(const MnaSystem& system, const AnalysisSpec& spec,
+                                                           TransientSink& sink, bool stop_at_rows,
+                                                           const ResumePoint& from) {
+    if (!spec.tran) throw SimulationError("no .tran analysis given");
+    if (from.x.size() != system.size() || from.integrals.size() != system.circuit().integrands.size())
+        throw SimulationError("the network to resume has other unknowns than the run it goes on from");
+    TransientStart start{.x = from.x, .time = from.time, .integrals = from.integrals};
+    try {
+        return std::make_unique<SteppedRun>(system, spec, std::move(start), sink, stop_at_rows);
+    } catch (const sundials::SundialsError& e) {
+        throw SimulationError(std::string("transient analysis: ") + e.what());
+    }
+}
+
 }  // namespace gravelsim

@@ -22,6 +22,10 @@ struct TransientStart {
     std::vector<double> charges;
     std::vector<std::string> warnings;
     bool holds_compromised = false;  // the row at t = 0 is then the released start
+    // A co-simulation resumed after its network's values changed: the time
+    // it goes on from (0 for a run's own start) and the integrals reached.
+    double time = 0.0;
+    std::vector<double> integrals;
 };
 TransientStart initial_state(const MnaSystem& system, const AnalysisSpec& spec);
 

@@ -123,7 +123,8 @@ ModelGraph::ModelGraph(const Circuit& circuit)
     for (Unknown u : circuit.notes.coordinate_nodes) read_[slot(u)] = 1;
     const AnalysisSpec& spec = circuit.analysis;
     writes_every_node_ = spec.op || spec.modes || (spec.tran && circuit.outputs.empty()) ||
-                         (spec.ac && circuit.ac_outputs.empty()) || (spec.psd && circuit.psd_outputs.empty());
+                         (spec.ac && circuit.ac_outputs.empty()) || (spec.psd && circuit.psd_outputs.empty()) ||
+                        (spec.dc && circuit.dc_outputs.empty());
     for (std::size_t s = 0; s < ground_slot_; ++s)
         if (is_user_node(s)) user_names_.push_back(node_name(s));
 }

@@ -112,7 +112,27 @@ AcProbePtr admittance_probe(const Element& element, AcPart part) {
     return std::make_unique<AdmittanceAcProbe>(std::move(g), std::move(c), sign, part);
 }
 
+class LinearCombinationAcProbe final : public AcProbe {
+public:
+    LinearCombinationAcProbe(std::vector<AcProbePtr> terms, std::vector<double> gains)
+        : terms_(std::move(terms)), gains_(std::move(gains)) {}
+    double value(double omega, std::span<const Complex> x) const override { return std::abs(phasor(omega, x)); }
+    Complex phasor(double omega, std::span<const Complex> x) const override {
+        Complex sum{};
+        for (std::size_t k = 0; k < terms_.size(); ++k) sum += gains_[k] * terms_[k]->phasor(omega, x);
+        return sum;
+    }
+
+private:
+    std::vector<AcProbePtr> terms_;
+    std::vector<double> gains_;
+};
+
 }  // namespace
+
+AcProbePtr make_linear_combination_ac_probe(std::vector<AcProbePtr> terms, std::vector<double> gains) {
+    return std::make_unique<LinearCombinationAcProbe>(std::move(terms), std::move(gains));
+}
 
 AcProbePtr make_node_ac_probe(AcQuantity quantity, AcPart part, Unknown a, Unknown b) {
     return std::make_unique<NodeAcProbe>(quantity, part, a, b);

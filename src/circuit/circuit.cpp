@@ -1,5 +1,7 @@
 #include "gravelsim/circuit/circuit.hpp"
 
+#include <algorithm>
+
 namespace gravelsim {
 
 bool Circuit::is_ground_name(std::string_view lower_name) { return lower_name == "0" || lower_name == "gnd"; }
@@ -62,13 +64,20 @@ std::vector<std::string> Circuit::element_names() const {
     return names;
 }
 
-void Circuit::add_every_signal_output() {
+void Circuit::add_every_signal_output() { add_every_signal_column(outputs); }
+
+void Circuit::add_every_signal_column(std::vector<OutputColumn>& into) const {
     for (std::size_t u = 0; u < unknown_count(); ++u) {
         auto unknown = static_cast<Unknown>(u);
-        if (is_node(unknown)) outputs.push_back({unknown_name(unknown), std::make_unique<VoltageProbe>(unknown, ground), {}});
+        if (!is_node(unknown)) continue;
+        const auto& coordinates = notes.coordinate_nodes;
+        const bool rotation = std::find(coordinates.begin(), coordinates.end(), unknown) != coordinates.end() &&
+                              !unknown_name(unknown).ends_with(".heave)");
+        into.push_back({unknown_name(unknown), std::make_unique<VoltageProbe>(unknown, ground), {},
+                        rotation ? Quantity::angular_velocity : Quantity::velocity});
     }
     for (const auto& e : elements_) {
-        if (e->branch()) outputs.push_back({"i(" + e->name() + ")", std::make_unique<CurrentProbe>(*e), {}});
+        if (e->branch()) into.push_back({"i(" + e->name() + ")", std::make_unique<CurrentProbe>(*e), {}, Quantity::force});
     }
 }
 

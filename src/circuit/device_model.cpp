@@ -32,16 +32,35 @@ const std::vector<ModelType>& model_types() {
              {"FC", 0.5, "forward-bias depletion capacitance coefficient"},
              {"BV", none, "reverse breakdown voltage (V), none by default"},
              {"IBV", 1e-3, "current at the breakdown voltage (A)"},
+             {"NBV", nan, "breakdown emission coefficient, N by default"},
+             {"IKF", none, "forward high-injection knee current (A), none by default", {"IK"}},
+             {"IKR", none, "reverse high-injection knee current (A), none by default"},
+             {"ISR", 0.0, "recombination saturation current (A), none by default"},
+             {"NR", 1.0, "recombination emission coefficient"},
+             {"EG", 1.11, "activation energy of IS (eV)"},
+             {"XTI", 3.0, "saturation current temperature exponent"},
+             {"TNOM", nan, "temperature of the nominal values (C), .options tnom= (27) by default"},
          },
-         // Temperature (the run is at TNOM), noise and sidewall parameters of ngspice.
-         {"EG", "XTI", "TNOM", "KF", "AF", "LEVEL", "TRS", "TRS1", "TRS2", "TBV", "TBV1", "TCV", "TM1", "TM2", "TTT1",
-          "TTT2", "TLEV", "TLEVC", "CTA", "CTP", "TPB", "TPHP", "JSW", "CJSW", "CJP", "PHP", "MJSW", "IKF", "IKR",
-          "NBV", "NR", "ISR", "DSKIP"}},
+         // Noise, sidewall and the temperature coefficients beyond TLEV 0 of ngspice.
+         {"KF", "AF", "LEVEL", "TRS", "TRS1", "TRS2", "TBV", "TBV1", "TCV", "TM1", "TM2", "TTT1", "TTT2", "TLEV",
+          "TLEVC", "CTA", "CTP", "TPB", "TPHP", "JSW", "CJSW", "CJP", "PHP", "MJSW", "DSKIP"},
+         // Vendors' data-sheet figures in PSpice libraries (1N914: IAVE=200m VPK=75 MFG=OnSemi TYPE=silicon).
+         {"IAVE", "VPK", "MFG", "TYPE"}},
         {"sw",
          "voltage-controlled switch",
          {
              {"VT", 0.0, "threshold voltage (V)"},
              {"VH", 0.0, "hysteresis half-width (V)"},
+             {"RON", 1.0, "on resistance (ohm)"},
+             {"ROFF", 1e12, "off resistance (ohm), 1/GMIN by default"},
+         },
+         {},
+         {}},
+        {"csw",
+         "current-controlled switch",
+         {
+             {"IT", 0.0, "threshold current (A)"},
+             {"IH", 0.0, "hysteresis half-width (A)"},
              {"RON", 1.0, "on resistance (ohm)"},
              {"ROFF", 1e12, "off resistance (ohm), 1/GMIN by default"},
          },
@@ -61,7 +80,8 @@ const std::vector<ModelType>& model_types() {
              {"TCE", 0.0, "exponential temperature coefficient (%/K)"},
              {"TNOM", 27.0, "temperature of the nominal values (C)"},
          },
-         {"KF", "AF", "LF", "WF", "EF", "BV_MAX", "NOISY", "LEVEL"}},
+         {"KF", "AF", "LF", "WF", "EF", "BV_MAX", "NOISY", "LEVEL"},
+         {}},
         {"c",
          "capacitor",
          {
@@ -77,7 +97,8 @@ const std::vector<ModelType>& model_types() {
              {"TNOM", 27.0, "temperature of the nominal values (C)"},
          },
          // C: ngspice's flag that the model is a capacitor's.
-         {"BV_MAX", "LEVEL", "C"}},
+         {"BV_MAX", "LEVEL", "C"},
+         {}},
         {"l",
          "inductor",
          {
@@ -87,7 +108,8 @@ const std::vector<ModelType>& model_types() {
              {"TNOM", 27.0, "temperature of the nominal values (C)"},
          },
          // L: ngspice's flag that the model is an inductor's (Xyce reads it as a multiplier).
-         {"LEVEL", "L"}},
+         {"LEVEL", "L"},
+         {}},
     };
     return types;
 }

@@ -148,16 +148,12 @@ std::vector<double> write_transient(Circuit& circuit, const MnaSystem& system, T
                        .c_str(),
                    report.messages);
     }
-    try {
-        return reported(measurements.outcomes(), report);
-    } catch (const comfort::SignalError& e) {
-        throw SimulationError(e.what());
-    }
+    return reported_measurements(measurements, report);
 }
 
 void write_measurements(const Circuit& circuit, const std::vector<double>& tran_results,
                         const std::vector<double>& ac_results, const std::vector<double>& psd_results,
-                        TableWriter* writer, const RunReport& report) {
+                        TableWriter* writer, const RunReport& report, const std::vector<double>& dc_results) {
     if (writer != nullptr) writer->write_header({"name", "value"});
     auto write = [&](const auto& measurements, const std::vector<double>& results) {
         for (std::size_t i = 0; i < results.size() && i < measurements.size(); ++i) {
@@ -170,6 +166,15 @@ void write_measurements(const Circuit& circuit, const std::vector<double>& tran_
     write(circuit.measurements, tran_results);
     write(circuit.ac_measurements, ac_results);
     write(circuit.psd_measurements, psd_results);
+    write(circuit.dc_measurements, dc_results);
+}
+
+std::vector<double> reported_measurements(const MeasurementRecorder& recorder, const RunReport& report) {
+    try {
+        return reported(recorder.outcomes(), report);
+    } catch (const comfort::SignalError& e) {
+        throw SimulationError(e.what());
+    }
 }
 
 void add_default_ac_outputs(Circuit& circuit) {

@@ -14,6 +14,7 @@
 #include "gravelsim/netlist/parser.hpp"
 #include "gravelsim/output/csv_writer.hpp"
 #include "analysis_outputs.hpp"
+#include "dc_elaboration.hpp"
 #include "progress_line.hpp"
 #include "run_checks.hpp"
 #include "unfinished_run.hpp"
@@ -70,10 +71,14 @@ int run_netlist(const RunRequest& request, std::FILE* messages) {
                            request.jobs, request.quiet, std::nullopt, false, request.stop, request.strict};
         return run_sweep(sweep, messages);
     }
+    // A .dc TEMP or PARAM sweep elaborates the tree again at each point, so keeps it.
+    const bool reelaborated = dc_reelaborates(parsed);
+    const DcElaboration dc_at = reelaborated ? dc_elaboration(parsed, *overrides, sources, request.strict) : nullptr;
     ElaborationOptions options;
     options.overrides = std::move(*overrides);
     options.sources = &sources;
-    std::unique_ptr<Circuit> circuit = elaborate_consuming(parsed, options, diags);
+    std::unique_ptr<Circuit> circuit =
+        reelaborated ? elaborate(parsed, options, diags) : elaborate_consuming(parsed, options, diags);
     if (circuit) check_runnable(*circuit, parsed.title_loc, request.strict, diags);
     if (diags.has_errors()) return report_bad_input(diags, sources, request.netlist, messages);
     report(diags, sources, messages);
@@ -89,6 +94,7 @@ int run_netlist(const RunRequest& request, std::FILE* messages) {
     std::vector<PlannedTable> planned;
     const AnalysisSpec& spec = circuit->analysis;
     if (spec.op) planned.push_back({"op", {}, nullptr});
+    if (spec.dc) planned.push_back({"dc", {}, nullptr});
     if (spec.tran) planned.push_back({"tran", {}, nullptr});
     if (spec.ac) planned.push_back({"ac", {}, nullptr});
     if (spec.psd) planned.push_back({"psd", {}, nullptr});
@@ -114,7 +120,7 @@ int run_netlist(const RunRequest& request, std::FILE* messages) {
     };
     // From here on a stop request is honoured: files may exist to clean up.
     if (request.stop != nullptr) request.stop->set_listening(true);
-    std::vector<double> tran_measured, ac_measured, psd_measured;  // .meas results, NaN where one failed
+    std::vector<double> tran_measured, ac_measured, psd_measured, dc_measured;  // .meas results, NaN where one failed
     try {
         throw_if_stopped(request.stop);
         MnaSystem system(*circuit);
@@ -125,6 +131,7 @@ int run_netlist(const RunRequest& request, std::FILE* messages) {
             p.writer = std::make_unique<CsvWriter>(p.path);
             std::string kind = p.kind;
             if (kind == "op") write_operating_point(system, *p.writer, run_report);
+            else if (kind == "dc") dc_measured = write_dc(system, p.writer.get(), run_report, dc_at);
             else if (kind == "tran") {
                 // The progress line reads the run's reports on its stop channel (the CLI's, or one of its own).
                 StopRequest own_channel;
@@ -138,11 +145,11 @@ int run_netlist(const RunRequest& request, std::FILE* messages) {
             p.complete = true;
             throw_if_stopped(request.stop);
         }
-        if (!tran_measured.empty() || !ac_measured.empty() || !psd_measured.empty()) {
+        if (!tran_measured.empty() || !ac_measured.empty() || !psd_measured.empty() || !dc_measured.empty()) {
             // With -o the measurements also get a table of their own, BASE.meas.csv.
             if (request.output) measurement_table = std::make_unique<CsvWriter>(output_path_for(*request.output, "meas"));
             write_measurements(*circuit, tran_measured, ac_measured, psd_measured, measurement_table.get(),
-                               run_report);
+                               run_report, dc_measured);
         }
         // Only when every analysis succeeded does any result appear under its name.
         for (auto& p : planned) p.writer->commit();

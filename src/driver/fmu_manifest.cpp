@@ -54,7 +54,7 @@ std::vector<FmuVariable> fmu_variables(const CoSimulationInterface& interface) {
         add(p.derived ? FmuVariableKind::calculated_parameter : FmuVariableKind::parameter, i, p.name);
     }
     for (std::size_t i = 0; i < interface.inputs.size(); ++i) add(FmuVariableKind::input, i, interface.inputs[i].element);
-    for (std::size_t i = 0; i < interface.outputs.size(); ++i) add(FmuVariableKind::output, i, interface.outputs[i]);
+    for (std::size_t i = 0; i < interface.outputs.size(); ++i) add(FmuVariableKind::output, i, interface.outputs[i].name);
     std::set<std::string> seen;
     for (const auto& v : out) {
         if (!seen.insert(v.name).second)

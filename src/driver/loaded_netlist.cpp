@@ -11,6 +11,7 @@
 #include "gravelsim/mna/mna_system.hpp"
 #include "gravelsim/netlist/parser.hpp"
 #include "gravelsim/output/table_writer.hpp"
+#include "gravelsim/util/suggest.hpp"
 #include "analysis_outputs.hpp"
 #include "netlist_state.hpp"
 #include "run_checks.hpp"
@@ -58,7 +59,7 @@ void detail::throw_bad_input(const Diagnostics& diags, const SourceManager& sour
 namespace detail {
 
 Elaborated elaborate_with(const LoadedNetlist::State& state, const std::vector<Override>& extra,
-                          std::vector<ExternalInput> inputs) {
+                          std::vector<ExternalInput> inputs, std::optional<double> temperature) {
     Elaborated e{state.sources, Diagnostics{}, nullptr};
     std::vector<Override> all = state.parameters;
     for (const auto& o : extra) {
@@ -74,6 +75,7 @@ Elaborated elaborate_with(const LoadedNetlist::State& state, const std::vector<O
     options.overrides = std::move(*overrides);
     options.sources = &e.sources;
     options.external_inputs = std::move(inputs);
+    options.temperature = temperature;
     e.circuit = elaborate(state.parsed, options, e.diags);
     if (e.circuit) check_runnable(*e.circuit, state.parsed.title_loc, state.strict, e.diags);
     if (e.diags.has_errors()) throw_bad_input(e.diags, e.sources);
@@ -191,11 +193,25 @@ RunResult LoadedNetlist::run(const RunOptions& options) const {
     throw_if_stopped(options.stop);
     MnaSystem system(circuit);
     const AnalysisSpec& spec = circuit.analysis;
-    std::vector<double> tran_measured, ac_measured, psd_measured;
+    std::vector<double> tran_measured, ac_measured, psd_measured, dc_measured;
     if (spec.op) {
         MemoryTable table;
         write_operating_point(system, table, report);
         result.op = table_of(table);
+    }
+    if (spec.dc) {
+        MemoryTable table;
+        // A TEMP or PARAM point is the netlist elaborated again, as a run's --param elaborates it.
+        const DcElaboration dc_at = [&](const DcPointSettings& point) {
+            std::vector<Override> parameters = options.parameters;
+            for (const auto& [name, value] : point.parameters) {
+                std::erase_if(parameters, [&](const Override& o) { return iequals(o.name, name); });
+                parameters.push_back({name, fmt::format("{:.17g}", value)});
+            }
+            return elaborate_with(*state_, parameters, {}, point.temperature).circuit;
+        };
+        dc_measured = write_dc(system, &table, report, dc_at);
+        result.dc = table_of(table);
     }
     if (spec.tran) {
         MemoryTable table;
@@ -223,6 +239,8 @@ RunResult LoadedNetlist::run(const RunOptions& options) const {
         result.measurements.push_back({circuit.ac_measurements[i].name, ac_measured[i]});
     for (std::size_t i = 0; i < psd_measured.size() && i < circuit.psd_measurements.size(); ++i)
         result.measurements.push_back({circuit.psd_measurements[i].name, psd_measured[i]});
+    for (std::size_t i = 0; i < dc_measured.size() && i < circuit.dc_measurements.size(); ++i)
+        result.measurements.push_back({circuit.dc_measurements[i].name, dc_measured[i]});
     return result;
 }
 

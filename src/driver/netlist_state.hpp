@@ -2,6 +2,7 @@
 // Internal to the driver's in-memory front end: a loaded netlist's state and
 // its elaboration, shared by LoadedNetlist and CoSimulation.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,9 +34,10 @@ struct Elaborated {
 };
 
 // The netlist with the load-time overrides under `extra`, `inputs` bound to
-// their sources; throws NetlistError on bad input.
+// their sources, at `temperature` (C) where given (a .dc TEMP point) over
+// the netlist's own; throws NetlistError on bad input.
 Elaborated elaborate_with(const LoadedNetlist::State& state, const std::vector<Override>& extra,
-                          std::vector<ExternalInput> inputs = {});
+                          std::vector<ExternalInput> inputs = {}, std::optional<double> temperature = {});
 
 [[noreturn]] void throw_bad_input(const Diagnostics& diags, const SourceManager& sources);
 

@@ -36,11 +36,11 @@ std::optional<std::vector<ParameterOverride>> read_overrides(const std::vector<s
 void check_runnable(const Circuit& circuit, SourceLoc title_loc, bool strict, Diagnostics& diags) {
     if (!diags.has_errors()) {
         const AnalysisSpec& spec = circuit.analysis;
-        const bool needs_dc_operating_point = (spec.tran && !spec.tran->uic) || spec.op;
+        const bool needs_dc_operating_point = (spec.tran && !spec.tran->uic) || spec.op || spec.dc;
         const ModelCheckOutcome outcome = run_model_checks(circuit, needs_dc_operating_point, diags);
         check_topology(circuit, needs_dc_operating_point, diags, outcome.floating_nodes);
-        if (!diags.has_errors() && !spec.tran && !spec.ac && !spec.psd && !spec.op && !spec.modes)
-            diags.error(title_loc, "nothing to run: the netlist has no .tran, .ac, .psd, .op or .modes card");
+        if (!diags.has_errors() && !spec.tran && !spec.ac && !spec.psd && !spec.op && !spec.modes && !spec.dc)
+            diags.error(title_loc, "nothing to run: the netlist has no .tran, .ac, .dc, .psd, .op or .modes card");
     }
     if (strict || circuit.notes.strict) diags.make_warnings_errors();
 }

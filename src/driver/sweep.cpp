@@ -279,6 +279,7 @@ int prepare(const SweepRequest& request, Prepared& out, std::FILE* messages) {
             check_runnable(*circuit, out.parsed.title_loc, false, diags);
             for (auto [given, kind, loc] : {std::tuple{spec.op, "op", spec.op_loc},
                                             std::tuple{spec.ac.has_value(), "ac", spec.ac ? spec.ac->loc : SourceLoc{}},
+                                            std::tuple{spec.dc.has_value(), "dc", spec.dc ? spec.dc->loc : SourceLoc{}},
                                             std::tuple{spec.modes, "modes", spec.modes_loc}}) {
                 if (given) diags.warning(loc, fmt::format("a sweep runs only the .tran and its .meas; '.{}' is not run", kind));
             }

@@ -8,6 +8,7 @@
 #include "gravelsim/netlist/parser.hpp"
 #include "gravelsim/output/csv_writer.hpp"
 #include "gravelsim/util/suggest.hpp"
+#include "option_value.hpp"
 #include "value_eval.hpp"
 
 namespace gravelsim {
@@ -18,14 +19,14 @@ namespace {
 bool is_ignored_card(const std::string& command) { return netlist::is_unread_card(command); }
 
 bool is_known_card(const std::string& command) {
-    static const char* known[] = {"param", "func", "tran", "options", "option", "opt", "ic", "nodeset", "print", "op", "road", "ac", "psd", "modes", "meas", "measure", "step", "model", "temp"};
+    static const char* known[] = {"param", "func", "tran", "options", "option", "opt", "ic", "nodeset", "print", "op", "road", "ac", "psd", "modes", "meas", "measure", "step", "model", "temp", "dc"};
     for (const char* c : known)
         if (command == c) return true;
     return is_ignored_card(command);
 }
 
 std::vector<std::string> known_card_names() {
-    return {"param", "func", "tran", "ac", "psd", "op", "modes", "meas", "step", "options", "ic", "nodeset", "print", "road", "model", "subckt", "ends", "include", "end", "control", "endc"};
+    return {"param", "func", "tran", "ac", "dc", "psd", "op", "modes", "meas", "step", "options", "ic", "nodeset", "print", "road", "model", "subckt", "ends", "include", "end", "control", "endc"};
 }
 
 }  // namespace
@@ -38,6 +39,7 @@ void Elaborator::read_timing(const netlist::Scope& top) {
             read_seed(*card);
         if (card != nullptr && card->command == "temp") read_temperature_card(*card);
     }
+    if (options_.temperature) temperature_ = *options_.temperature;
     if (circuit_->analysis.tran) timing_ = TranTiming{circuit_->analysis.tran->tstep, circuit_->analysis.tran->tstop};
 }
 
@@ -276,8 +278,7 @@ void Elaborator::read_analysis_cards(const netlist::Scope& top) {
         else if (c == "psd") read_psd(*card);
         else if (c == "meas" || c == "measure") read_measure(*card);
         else if (c == "step") continue;  // read before the parameters (read_steps)
-        else if (c == "dc")
-            diags_.warning(card->loc, fmt::format("'.{}' is not run by this version of gravelsim; ignored", c));
+        else if (c == "dc") read_dc(*card);
         else if (is_ignored_card(c)) diags_.warning(card->loc, fmt::format("'.{}' is not used by gravelsim; ignored", c));
         else if (!is_known_card(c)) {
             diags_.error(card->loc, fmt::format("unknown control card '.{}'{}", c, did_you_mean(c, known_card_names())));
@@ -351,7 +352,7 @@ void Elaborator::read_temperature_card(const netlist::DotCard& card) {
 void Elaborator::read_seed(const netlist::DotCard& card) {
     for (const auto& item : card.items) {
         if (item.kind == netlist::Item::Kind::assignment && (iequals(item.name, "temp") || iequals(item.name, "tnom"))) {
-            if (auto v = evaluate_value(item.value, globals_, diags_))
+            if (auto v = evaluate_value(option_number_text(item.value, to_lower(item.name), diags_), globals_, diags_))
                 (iequals(item.name, "temp") ? temperature_ : nominal_temperature_) = *v;
             continue;
         }
@@ -410,7 +411,7 @@ void Elaborator::read_options(const netlist::DotCard& card) {
             diags_.warning(item.name_loc, fmt::format("option '{}' is not used by gravelsim; ignored", item.name));
             continue;
         }
-        auto v = evaluate_value(item.value, globals_, diags_);
+        auto v = evaluate_value(option_number_text(item.value, key, diags_), globals_, diags_);
         if (!v) continue;
         if (std::string problem = set_solver_option(o, key, *v); !problem.empty()) diags_.error(item.value.loc, problem);
     }

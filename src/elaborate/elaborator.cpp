@@ -79,6 +79,15 @@ void Elaborator::report_unrun_measurements() {
         if (!spec.ac)
             diags_.warning(m.loc, fmt::format("'.meas ac {}' is not measured: the netlist has no .ac card", m.name));
     }
+    for (const auto& m : circuit_->dc_measurements) {
+        if (!spec.dc)
+            diags_.warning(m.loc, fmt::format("'.meas dc {}' is not measured: the netlist has no .dc card", m.name));
+        else if (spec.dc->reelaborates())
+            // Its probes are bound to one elaboration, and each TEMP or PARAM point is another.
+            diags_.error(m.loc, fmt::format("'.meas dc {}' is not measured over a .dc TEMP or PARAM sweep in this "
+                                            "version of gravelsim; sweep a V or I source",
+                                            m.name));
+    }
     for (const auto& m : circuit_->psd_measurements) {
         if (!spec.psd)
             diags_.warning(m.loc, fmt::format("'.meas psd {}' is not measured: the netlist has no .psd card", m.name));
@@ -113,8 +122,8 @@ void Elaborator::read_parameters(const netlist::Scope& scope, ParamScope& params
                 const bool derived = !expr::parse_spice_number(item.value.text).has_value();
                 auto& all = circuit_->parameters;
                 auto same = std::find_if(all.begin(), all.end(), [&](const auto& p) { return p.name == name; });
-                if (same != all.end()) *same = {name, *v, derived};
-                else all.push_back({name, *v, derived});
+                if (same != all.end()) *same = {name, *v, derived, item.name_loc};
+                else all.push_back({name, *v, derived, item.name_loc});
             }
         }
     }
@@ -265,7 +274,7 @@ void Elaborator::build_element(const netlist::ElementCard& card) {
         for (const auto& k : element_kinds())
             if (k.keyword) keywords.emplace_back(k.key);
         std::string hint = did_you_mean(first, keywords);
-        diags_.error(card.loc, fmt::format("unknown element type '{}' of '{}'{}; gravelsim knows R C L K V I E F G H B D S "
+        diags_.error(card.loc, fmt::format("unknown element type '{}' of '{}'{}; gravelsim knows R C L K V I E F G H B D S W "
                                            "and X (subcircuits){}",
                                            card.name.substr(0, 1), card.name, hint,
                                            keywords.empty() ? "" : " and the mechanical keywords"));
@@ -280,6 +289,7 @@ void Elaborator::build_element(const netlist::ElementCard& card) {
         }
         first_item = 1;
     }
+    if (frame_->multiplicity != 1.0 && !accepts_multiplicity(*kind, card)) return;
     CardReader reader(card, *this, first_item);
     std::unique_ptr<Element> element = kind->build(reader);
     if (!element) return;
@@ -355,6 +365,12 @@ void Elaborator::expand_instance(const netlist::ElementCard& card) {
     // overrides written on the card (evaluated where the card stands).
     ParamScope params(&globals_);
     std::vector<std::string> declared;
+    const netlist::Item* m_item = nullptr;
+    auto declares_m = std::any_of(def->params.begin(), def->params.end(), [](const netlist::Item& p) { return iequals(p.name, "m"); });
+    for (const auto* a : assignments)
+        if (!declares_m && iequals(a->name, "m")) m_item = a;
+    std::optional<double> multiplicity = instance_multiplicity(m_item, !active_.empty());
+    if (!multiplicity) return;
     for (const auto& p : def->params) {
         declared.push_back(to_lower(p.name));
         const netlist::Item* given = nullptr;
@@ -364,7 +380,7 @@ void Elaborator::expand_instance(const netlist::ElementCard& card) {
         if (v) params.set(to_lower(p.name), *v);
     }
     for (const auto* a : assignments) {
-        if (std::find(declared.begin(), declared.end(), to_lower(a->name)) != declared.end()) continue;
+        if (a == m_item || std::find(declared.begin(), declared.end(), to_lower(a->name)) != declared.end()) continue;
         diags_.error(a->name_loc, fmt::format("{}: subcircuit '{}' has no parameter '{}'{}", card.name, def->name,
                                               a->name, did_you_mean(to_lower(a->name), declared)));
     }
@@ -373,6 +389,7 @@ void Elaborator::expand_instance(const netlist::ElementCard& card) {
     inner.prefix = frame_->prefix + to_lower(card.name) + ".";
     inner.params = &params;
     inner.parent = frame_;
+    inner.multiplicity = frame_->multiplicity * *multiplicity;
     for (std::size_t i = 0; i < def->pins.size(); ++i) {
         inner.ports[to_lower(def->pins[i].text)] = node(positional[i]->value);
     }

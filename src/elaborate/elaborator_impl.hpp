@@ -18,6 +18,7 @@ struct Frame {
     // .model cards of the subcircuit being expanded (its parameters in scope), before the outer ones.
     std::unordered_map<std::string, DeviceModelPtr> models;
     const Frame* parent = nullptr;
+    double multiplicity = 1.0;  // m= of this instance times its parent's
 };
 
 class Elaborator final : public BuildContext {
@@ -45,6 +46,7 @@ public:
     [[nodiscard]] std::uint64_t noise_seed() const override { return noise_seed_; }
     [[nodiscard]] double circuit_temperature() const override { return temperature_; }
     [[nodiscard]] double nominal_temperature() const override { return nominal_temperature_; }
+    [[nodiscard]] double multiplicity() const override { return frame_->multiplicity; }
     WaveformPtr external_or(const std::string& qualified_name, WaveformPtr written) override;
 
 private:
@@ -61,6 +63,15 @@ private:
     void expand(const netlist::Scope& scope);
     void build_element(const netlist::ElementCard& card);
     void expand_instance(const netlist::ElementCard& card);
+    // An instance's M= (parallel copies, ngspice's multiplicity) when the
+    // definition has no parameter of that name: positive and finite, on a
+    // top-level instance (`nested`: the card stands inside a subcircuit), or
+    // nullopt (reported). 1 where the card gives none.
+    std::optional<double> instance_multiplicity(const netlist::Item* m_item, bool nested);
+    // Inside an instance with m != 1, whether an element of `kind` may be
+    // built (the builder scales it, or ngspice does not scale it either: then
+    // said where ngspice users might expect copies); refusals are reported.
+    bool accepts_multiplicity(const ElementKind& kind, const netlist::ElementCard& card);
     const netlist::SubcktDef* find_subckt(const std::string& lower_name) const;
     std::vector<std::string> visible_subckt_names() const;
 
@@ -72,12 +83,16 @@ private:
     void read_analysis_cards(const netlist::Scope& top);
     void read_tran(const netlist::DotCard& card);
     void read_ac(const netlist::DotCard& card);
+    // .dc and its axes (dc_card.cpp).
+    void read_dc(const netlist::DotCard& card);
+    std::optional<DcAxis> read_dc_axis(const netlist::DotCard& card, std::size_t first);
     std::optional<AcSpec> read_frequency_grid(const netlist::DotCard& card, const char* usage, const char* what);
     // .psd, .print psd, .meas psd and their inputs' checks (psd_cards.cpp).
     void read_psd(const netlist::DotCard& card);
     void read_print_psd(const netlist::DotCard& card);
     void read_measure_psd(const netlist::DotCard& card);
     AcProbePtr read_psd_signal(const netlist::Item& item);
+    AcProbePtr read_psd_expression(const netlist::Value& text);
     void check_psd_inputs();
     void read_print_ac(const netlist::DotCard& card);
     bool skip_xyce_print_option(const netlist::Item& item);

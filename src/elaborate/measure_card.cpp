@@ -12,8 +12,11 @@
 
 #include <fmt/format.h>
 
+#include "column_quantity.hpp"
 #include "elaborator_impl.hpp"
+#include "written_call.hpp"
 #include "gravelsim/diag/source_manager.hpp"
+#include "gravelsim/expr/forwarding_binder.hpp"
 #include "gravelsim/util/suggest.hpp"
 #include "value_eval.hpp"
 
@@ -37,45 +40,15 @@ bool is_word(const Item& item, const char* word) {
     return item.kind == Item::Kind::value && !item.value.braced && iequals(item.value.text, word);
 }
 
-// "v(a,b)" written as the right-hand side of WHEN x=v(a,b): split into the
-// function and its arguments (the grouper keeps such a value as raw text).
-struct WrittenCall {
-    std::string function;
-    std::vector<netlist::Value> args;
-};
-std::optional<WrittenCall> split_call(const netlist::Value& v) {
-    if (v.braced) return std::nullopt;
-    const std::string& t = v.text;
-    auto open = t.find('(');
-    if (open == std::string::npos || open == 0 || t.back() != ')') return std::nullopt;
-    WrittenCall call{t.substr(0, open), {}};
-    for (char c : call.function)
-        if (!std::isalpha(static_cast<unsigned char>(c))) return std::nullopt;
-    std::string inside = t.substr(open + 1, t.size() - open - 2);
-    std::size_t start = 0;
-    for (std::size_t i = 0; i <= inside.size(); ++i) {
-        if (i == inside.size() || inside[i] == ',' || inside[i] == ' ') {
-            if (i > start)
-                call.args.push_back(netlist::Value{inside.substr(start, i - start),
-                                                   v.loc.advanced(static_cast<std::uint32_t>(open + 1 + start),
-                                                                  static_cast<std::uint32_t>(i - start)),
-                                                   false});
-            start = i + 1;
-        }
-    }
-    return call;
-}
-
 // Names in a PARAM= formula: the measurements defined before it (their
 // results, run-time slots), then parameters.
-class MeasureFormulaBinder final : public expr::Binder {
+class MeasureFormulaBinder final : public expr::ForwardingBinder {
 public:
     MeasureFormulaBinder(const ParamScope& params, const std::vector<Measurement>& earlier,
                          std::vector<std::size_t>& inputs)
-        : params_(params), earlier_(earlier), inputs_(inputs) {}
-    std::optional<double> parameter(std::string_view name) const override { return params_.parameter(name); }
+        : ForwardingBinder(params), earlier_(earlier), inputs_(inputs) {}
     std::vector<std::string> parameter_names() const override {
-        std::vector<std::string> names = params_.parameter_names();
+        std::vector<std::string> names = ForwardingBinder::parameter_names();
         for (const auto& m : earlier_) names.push_back(m.name);
         return names;
     }
@@ -90,12 +63,8 @@ public:
         }
         return std::nullopt;
     }
-    const expr::UserFunction* user_function(std::string_view name) const override {
-        return params_.user_function(name);
-    }
 
 private:
-    const ParamScope& params_;
     const std::vector<Measurement>& earlier_;
     std::vector<std::size_t>& inputs_;
 };
@@ -125,19 +94,24 @@ void Elaborator::read_measure(const netlist::DotCard& card) {
     Measurement m;
     const std::string analysis = to_lower(items[0].value.text);
     if (analysis == "ac") m.analysis = Measurement::Analysis::ac;
+    else if (analysis == "dc") m.analysis = Measurement::Analysis::dc;
     else if (analysis != "tran") {
-        diags_.warning(card.loc, fmt::format("only '.meas tran', '.meas ac' and '.meas psd' are run by gravelsim; "
+        diags_.warning(card.loc, fmt::format("only '.meas tran', '.meas dc', '.meas ac' and '.meas psd' are run by gravelsim; "
                                              "'.meas {}' is ignored",
                                              items[0].value.text));
         return;
     }
     const bool ac = m.analysis == Measurement::Analysis::ac;
+    // The list this measurement joins (and whose earlier results a PARAM= reads).
+    std::vector<Measurement>& same_analysis = ac ? circuit_->ac_measurements
+                                              : m.analysis == Measurement::Analysis::dc ? circuit_->dc_measurements
+                                                                                         : circuit_->measurements;
     m.name = to_lower(items[1].value.text);
     m.loc = card.loc;
     m.where = options_.sources != nullptr
                   ? fmt::format("{}:{}:{}", options_.sources->path(card.loc.file), card.loc.line, card.loc.col)
                   : fmt::format("{}:{}", card.loc.line, card.loc.col);
-    for (const auto* list : {&circuit_->measurements, &circuit_->ac_measurements}) {
+    for (const auto* list : {&circuit_->measurements, &circuit_->ac_measurements, &circuit_->dc_measurements}) {
         for (const auto& other : *list) {
             if (other.name == m.name) {
                 diags_.warning(items[1].loc, fmt::format("a second measurement named '{}': as in ngspice both are "
@@ -169,6 +143,7 @@ void Elaborator::read_measure(const netlist::DotCard& card) {
         if (!p) return std::nullopt;
         if (measured) {
             m.signal = std::move(p);
+            m.quantity = call_quantity(*circuit_, to_lower(function), args.empty() ? "" : args[0].text);
             return 0;
         }
         m.more_signals.push_back(std::move(p));
@@ -186,10 +161,14 @@ void Elaborator::read_measure(const netlist::DotCard& card) {
         if (item.kind == Item::Kind::call && !par)
             return add_channel(item.name, item.name_loc, item.loc, item.args, measured);
         if (par || (!ac && item.kind == Item::Kind::value && item.value.braced)) {
-            ProbePtr p = read_tran_expression(par ? item.args[0] : item.value);
+            const netlist::Value& text = par ? item.args[0] : item.value;
+            ProbePtr p = read_tran_expression(text);
             if (!p) return std::nullopt;
             if (measured) {
                 m.signal = std::move(p);
+                // The text compiled, so it parses again without a message.
+                if (expr::NodePtr tree = expr::parse(text.text, text.loc, diags_))
+                    m.quantity = expression_quantity(*circuit_, *tree);
                 return 0;
             }
             m.more_signals.push_back(std::move(p));
@@ -296,7 +275,7 @@ void Elaborator::read_measure(const netlist::DotCard& card) {
             return;
         }
         c.signal = *channel;
-        if (auto call = split_call(item.value)) {
+        if (auto call = split_written_call(item.value)) {
             auto level = add_channel(call->function, item.value.loc, item.value.loc, call->args, false);
             if (!level) {
                 ok = false;
@@ -355,14 +334,13 @@ void Elaborator::read_measure(const netlist::DotCard& card) {
             return;
         }
         m.kind = Measurement::Kind::param;
-        const auto& earlier = ac ? circuit_->ac_measurements : circuit_->measurements;
-        MeasureFormulaBinder binder(globals_, earlier, m.formula_inputs);
+        MeasureFormulaBinder binder(globals_, same_analysis, m.formula_inputs);
         expr::NodePtr tree = expr::parse(formula.value.text, formula.value.loc, diags_);
         if (!tree) return;
         auto program = expr::compile(*tree, binder, diags_);
         if (!program) return;
         m.formula = std::move(*program);
-        (ac ? circuit_->ac_measurements : circuit_->measurements).push_back(std::move(m));
+        same_analysis.push_back(std::move(m));
         return;
     }
     const Item& function_item = items[k];
@@ -419,7 +397,7 @@ void Elaborator::read_measure(const netlist::DotCard& card) {
         const bool comfort = m.kind == Measurement::Kind::aw || m.kind == Measurement::Kind::vdv ||
                              m.kind == Measurement::Kind::mtvv || m.kind == Measurement::Kind::crest ||
                              m.kind == Measurement::Kind::vtv || m.kind == Measurement::Kind::seat;
-        if (comfort && ac) {
+        if (comfort && m.analysis != Measurement::Analysis::tran) {
             diags_.error(function_item.loc, fmt::format("'{}' measures a transient signal; use '.meas tran'",
                                                         function_item.value.text));
             return;
@@ -443,7 +421,7 @@ void Elaborator::read_measure(const netlist::DotCard& card) {
         diags_.error(card.loc, fmt::format(".meas {}: TO must not be before FROM", m.name));
         return;
     }
-    (ac ? circuit_->ac_measurements : circuit_->measurements).push_back(std::move(m));
+    same_analysis.push_back(std::move(m));
 }
 
 }  // namespace gravelsim

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "elaborator_impl.hpp"
+#include "written_call.hpp"
 #include "gravelsim/util/suggest.hpp"
 #include "value_eval.hpp"
 
@@ -19,32 +20,6 @@ using Item = netlist::Item;
 constexpr const char* vtv_usage =
     ".meas tran NAME VTV x=signal [y=signal] [z=signal] [rx=signal] [ry=signal] [rz=signal] "
     "[POINT=seat|back|feet] [PURPOSE=comfort|health] [FROM=t] [TO=t] [TD=t]";
-
-// "a(seat)" as the right-hand side of x=a(seat): the function and its
-// arguments (the grouper keeps such a value as raw text).
-struct WrittenProbe {
-    std::string function;
-    std::vector<netlist::Value> args;
-    SourceLoc name_loc;
-};
-std::optional<WrittenProbe> split_probe(const netlist::Value& v) {
-    const std::string& t = v.text;
-    const auto open = t.find('(');
-    if (v.braced || open == std::string::npos || open == 0 || t.back() != ')') return std::nullopt;
-    WrittenProbe p{t.substr(0, open), {}, v.loc.advanced(0, static_cast<std::uint32_t>(open))};
-    const std::string inside = t.substr(open + 1, t.size() - open - 2);
-    std::size_t start = 0;
-    for (std::size_t i = 0; i <= inside.size(); ++i) {
-        if (i < inside.size() && inside[i] != ',' && inside[i] != ' ') continue;
-        if (i > start)
-            p.args.push_back(netlist::Value{inside.substr(start, i - start),
-                                            v.loc.advanced(static_cast<std::uint32_t>(open + 1 + start),
-                                                           static_cast<std::uint32_t>(i - start)),
-                                            false});
-        start = i + 1;
-    }
-    return p;
-}
 
 std::string list_of(const std::vector<std::string>& words) {
     std::string out;
@@ -73,7 +48,7 @@ bool Elaborator::read_total_value_measure(const std::vector<Item>& items, std::s
             ProbePtr probe;
             if (item.value.braced) {
                 probe = read_tran_expression(item.value);
-            } else if (auto written = split_probe(item.value)) {
+            } else if (auto written = split_written_call(item.value)) {
                 probe = read_tran_signal(written->function, written->name_loc, written->args);
             } else {
                 diags_.error(item.value.loc, fmt::format("{}= needs the axis's acceleration: a probe such as a(seat) "

@@ -127,12 +127,16 @@ void Elaborator::read_model(const netlist::DotCard& card, std::unordered_map<std
     for (const auto& a : assignments) {
         const ModelParameter* p = find_parameter(*type, a.name);
         if (p == nullptr) {
+            bool descriptive = false;
+            for (auto name : type->descriptive) descriptive = descriptive || iequals(name, a.name);
+            if (descriptive) continue;
             bool ignored = false;
             for (auto name : type->ignored) ignored = ignored || iequals(name, a.name);
             if (ignored) {
                 const bool flag = (model.type == "c" && iequals(a.name, "c")) || (model.type == "l" && iequals(a.name, "l"));
                 const char* why = flag                        ? "in ngspice only a flag naming the device kind"
-                                  : model.type == "d"         ? "the run is at TNOM, without noise or sidewall terms"
+                                  : model.type == "d"         ? "no noise, sidewall terms or temperature coefficients "
+                                                                "beyond those of IS, VJ and CJO"
                                   : iequals(a.name, "level") ? "ngspice has one level of this model"
                                                               : "noise and breakdown limits are not modelled";
                 diags_.warning(a.name_loc, fmt::format("{}: model parameter '{}' is not modelled by gravelsim ({}); "
@@ -188,7 +192,9 @@ bool Elaborator::check_model(const DeviceModel& model, const netlist::DotCard& c
     };
     if (model.type == "d") {
         bool ok = positive("IS") && positive("N") && non_negative("RS") && non_negative("CJO") && positive("VJ") &&
-                  non_negative("TT") && positive("BV") && positive("IBV");
+                  non_negative("TT") && positive("BV") && positive("IBV") && non_negative("IKF") &&
+                  non_negative("IKR") && non_negative("ISR") && positive("NR") && positive("EG") &&
+                  (!model.was_given("NBV") || positive("NBV"));
         if (ok && !(model.get("M") >= 0 && model.get("M") < 1)) {
             diags_.error(card.loc, fmt::format("{}: M must be in [0, 1), got {:g}", model.name, model.get("M")));
             ok = false;
@@ -200,6 +206,7 @@ bool Elaborator::check_model(const DeviceModel& model, const netlist::DotCard& c
         return ok;
     }
     if (model.type == "sw") return positive("RON") && positive("ROFF") && non_negative("VH");
+    if (model.type == "csw") return positive("RON") && positive("ROFF") && non_negative("IH");
     return true;
 }
 

@@ -3,7 +3,9 @@
 
 #include <fmt/format.h>
 
+#include "column_quantity.hpp"
 #include "elaborator_impl.hpp"
+#include "gravelsim/expr/forwarding_binder.hpp"
 #include "gravelsim/util/suggest.hpp"
 #include "value_eval.hpp"
 
@@ -149,14 +151,9 @@ void warn_empty_wildcard(const netlist::Item& item, Diagnostics& diags) {
 }
 
 // Binds v(...) and i(...) inside a named expression to sub-probes.
-class ExpressionBinder final : public expr::Binder {
+class ExpressionBinder final : public expr::ForwardingBinder {
 public:
-    ExpressionBinder(const ParamScope& params, ProbeFactory& factory) : params_(params), factory_(factory) {}
-    std::optional<double> parameter(std::string_view name) const override { return params_.parameter(name); }
-    std::vector<std::string> parameter_names() const override { return params_.parameter_names(); }
-    const expr::UserFunction* user_function(std::string_view name) const override {
-        return params_.user_function(name);
-    }
+    ExpressionBinder(const ParamScope& params, ProbeFactory& factory) : ForwardingBinder(params), factory_(factory) {}
     bool is_probe(std::string_view name) const override { return ProbeFactory::is_probe_name(to_lower(name)); }
     std::optional<std::size_t> bind_probe(const expr::Node& call, Diagnostics&) override {
         std::vector<std::pair<std::string, SourceLoc>> args;
@@ -169,7 +166,6 @@ public:
     std::vector<ProbePtr> take_inputs() { return std::move(inputs_); }
 
 private:
-    const ParamScope& params_;
     ProbeFactory& factory_;
     std::vector<ProbePtr> inputs_;
 };
@@ -194,18 +190,26 @@ void Elaborator::read_print(const netlist::DotCard& card) {
         read_print_psd(card);
         return;
     }
-    if (card.items.empty() || card.items[0].kind != netlist::Item::Kind::value || !iequals(card.items[0].value.text, "tran")) {
-        diags_.warning(card.loc, "only '.print tran ...', '.print ac ...' and '.print psd ...' are used by gravelsim; this .print is "
-                       "ignored");
+    const bool dc = !card.items.empty() && card.items[0].kind == netlist::Item::Kind::value &&
+                    iequals(card.items[0].value.text, "dc");
+    if (!dc && (card.items.empty() || card.items[0].kind != netlist::Item::Kind::value ||
+                !iequals(card.items[0].value.text, "tran"))) {
+        diags_.warning(card.loc, "only '.print tran ...', '.print dc ...', '.print ac ...' and '.print psd ...' are used "
+                       "by gravelsim; this .print is ignored");
         return;
     }
+    // .print dc takes the same probes, read at each point of the sweep.
+    std::vector<OutputColumn>& outputs = dc ? circuit_->dc_outputs : circuit_->outputs;
     ProbeFactory factory(*circuit_, diags_);
     for (std::size_t k = 1; k < card.items.size(); ++k) {
         const auto& item = card.items[k];
         if (item.kind == netlist::Item::Kind::call && iequals(item.name, "par") && item.args.size() == 1) {
             // ngspice's par('expression'): a column of that expression, headed by it.
-            if (ProbePtr probe = read_tran_expression(item.args[0]))
-                circuit_->outputs.push_back({to_lower(item.args[0].text), std::move(probe), item.loc});
+            if (ProbePtr probe = read_tran_expression(item.args[0])) {
+                expr::NodePtr tree = expr::parse(item.args[0].text, item.args[0].loc, diags_);
+                outputs.push_back({to_lower(item.args[0].text), std::move(probe), item.loc,
+                                   tree ? expression_quantity(*circuit_, *tree) : Quantity::unknown});
+            }
             continue;
         }
         if (is_wildcard(item)) {
@@ -214,7 +218,8 @@ void Elaborator::read_print(const netlist::DotCard& card) {
             const std::string function = to_lower(item.name);
             for (const auto& name : names)
                 if (auto probe = factory.make(function, item.name_loc, {{name, item.args[0].loc}}))
-                    circuit_->outputs.push_back({function + "(" + name + ")", std::move(probe), item.loc});
+                    outputs.push_back({function + "(" + name + ")", std::move(probe), item.loc,
+                                       call_quantity(*circuit_, function, name)});
             continue;
         }
         if (item.kind == netlist::Item::Kind::call) {
@@ -227,12 +232,13 @@ void Elaborator::read_print(const netlist::DotCard& card) {
             std::vector<std::pair<std::string, SourceLoc>> args;
             for (const auto& a : item.args) args.emplace_back(a.text, a.loc);
             if (auto probe = factory.make(function, item.name_loc, args))
-                circuit_->outputs.push_back({call_header(item), std::move(probe), item.loc});
+                outputs.push_back({call_header(item), std::move(probe), item.loc,
+                                   call_quantity(*circuit_, function, args.empty() ? "" : args[0].first)});
             continue;
         }
         if (skip_xyce_print_option(item)) continue;
         if (item.kind == netlist::Item::Kind::value && !item.value.braced && iequals(item.value.text, "all")) {
-            circuit_->add_every_signal_output();
+            circuit_->add_every_signal_column(outputs);
             for (std::size_t u = 0; u < circuit_->unknown_count(); ++u)
                 if (circuit_->is_node(static_cast<Unknown>(u))) circuit_->notes.probed_nodes.push_back(static_cast<Unknown>(u));
             continue;
@@ -252,8 +258,8 @@ void Elaborator::read_print(const netlist::DotCard& card) {
         ExpressionBinder binder(globals_, factory);
         auto program = expr::compile(*tree, binder, diags_);
         if (!program) continue;
-        circuit_->outputs.push_back(
-            {header, std::make_unique<ExpressionProbe>(std::move(*program), binder.take_inputs()), item.loc});
+        outputs.push_back({header, std::make_unique<ExpressionProbe>(std::move(*program), binder.take_inputs()),
+                           item.loc, expression_quantity(*circuit_, *tree)});
     }
 }
 

@@ -4,7 +4,8 @@
 //   .meas psd NAME RMS PROBE [WEIGHTING=] [FROM=] [TO=]
 // with PROBE one of v(a[,b]) x(a[,b]) a(a[,b]) i(element): the probes of
 // .print ac, read as the complex quantity whose PSD is wanted (velocity,
-// displacement, acceleration, force). Their inputs (the road-driven
+// displacement, acceleration, force), or a linear {expression} of them
+// (psd_expression.cpp); .print psd also takes name={expression}. Their inputs (the road-driven
 // sources) are checked here, where the card locations are known.
 #include <algorithm>
 
@@ -22,7 +23,11 @@ namespace {
 const char* const psd_usage = ".psd dec|oct|lin N FSTART FSTOP";
 const char* const meas_usage = ".meas psd NAME RMS PROBE [WEIGHTING=wk|wd|we|wc|wf] [FROM=f1] [TO=f2]";
 
+// A column's name: the probe as written in lower case, an expression's text,
+// or the name of name={expression}.
 std::string probe_header(const netlist::Item& item) {
+    if (item.kind == netlist::Item::Kind::assignment) return to_lower(item.name);
+    if (item.kind == netlist::Item::Kind::value) return to_lower(item.value.text);
     std::string header = to_lower(item.name) + "(";
     for (std::size_t i = 0; i < item.args.size(); ++i) header += (i > 0 ? "," : "") + to_lower(item.args[i].text);
     return header + ")";
@@ -41,9 +46,10 @@ void Elaborator::read_psd(const netlist::DotCard& card) {
 // v() x() a() i(): the quantity's phasor, as .print ac's vm() xm() am() im() read it.
 AcProbePtr Elaborator::read_psd_signal(const netlist::Item& item) {
     static const std::vector<std::string> names = {"v", "x", "a", "i"};
+    if (item.kind != netlist::Item::Kind::call && item.value.braced) return read_psd_expression(item.value);
     if (item.kind != netlist::Item::Kind::call) {
-        diags_.error(item.loc, "expected a probe of .psd: v(node), x(node), a(node) (or of two nodes, a difference) "
-                               "or i(element)");
+        diags_.error(item.loc, "expected a probe of .psd: v(node), x(node), a(node) (or of two nodes, a difference), "
+                               "i(element), or {expression} of them");
         return nullptr;
     }
     const std::string function = to_lower(item.name);

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "builders.hpp"
+#include "gravelsim/expr/forwarding_binder.hpp"
 #include "gravelsim/util/suggest.hpp"
 
 namespace gravelsim::elements {
@@ -33,15 +34,13 @@ struct Slot {
 };
 
 // Binds v(), i() and `time` to slots of the element, parameters to the card's scope.
-class ProbeBinder final : public expr::Binder {
+class ProbeBinder final : public expr::ForwardingBinder {
 public:
-    ProbeBinder(CardReader& reader, std::vector<Slot>& slots) : reader_(reader), slots_(slots) {}
+    ProbeBinder(CardReader& reader, std::vector<Slot>& slots)
+        : ForwardingBinder(reader.context().parameters()), reader_(reader), slots_(slots) {}
 
-    std::optional<double> parameter(std::string_view name) const override {
-        return reader_.context().parameters().parameter(name);
-    }
     std::vector<std::string> parameter_names() const override {
-        auto names = reader_.context().parameters().parameter_names();
+        auto names = ForwardingBinder::parameter_names();
         names.emplace_back("time");
         return names;
     }
@@ -49,9 +48,6 @@ public:
         return iequals(name, "v") || iequals(name, "i") || iequals(name, "x");
     }
     bool spice_power() const override { return true; }
-    const expr::UserFunction* user_function(std::string_view name) const override {
-        return reader_.context().parameters().user_function(name);
-    }
     std::optional<std::size_t> bind_variable(std::string_view name) override {
         if (!iequals(name, "time")) return std::nullopt;
         return add(Slot{Slot::Kind::time, ground, ground, {}, {}, {}});

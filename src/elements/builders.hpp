@@ -22,6 +22,7 @@ std::unique_ptr<Element> build_ccvs(CardReader& reader);
 std::unique_ptr<Element> build_behavioural_source(CardReader& reader);
 std::unique_ptr<Element> build_diode(CardReader& reader);
 std::unique_ptr<Element> build_voltage_switch(CardReader& reader);
+std::unique_ptr<Element> build_current_switch(CardReader& reader);
 std::unique_ptr<Element> build_tyre(CardReader& reader);
 // spring/damper NAME a b curve=...: a measured characteristic (tabulated.cpp).
 std::unique_ptr<Element> build_tabulated_spring(CardReader& reader, Unknown a, Unknown b);
@@ -36,6 +37,9 @@ std::unique_ptr<Element> build_value_source(CardReader& reader, bool voltage);
 // A source whose law is an expression tree built by the caller (POLY).
 std::unique_ptr<Element> make_law_source(CardReader& reader, Unknown a, Unknown b, const expr::Node& law,
                                          bool voltage, const char* kind);
+// E and G with ngspice's TABLE {expr} = (x, y) ... form (table_source.cpp).
+bool has_table_form(const CardReader& reader);
+std::unique_ptr<Element> build_table_source(CardReader& reader, Unknown a, Unknown b, bool voltage);
 // E, F, G, H with ngspice's POLY(n) form, after the output nodes (polynomial_source.cpp).
 bool has_polynomial_form(const CardReader& reader);
 std::unique_ptr<Element> build_polynomial_source(CardReader& reader, Unknown a, Unknown b);

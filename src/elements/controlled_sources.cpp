@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "builders.hpp"
+#include "controlling_branch.hpp"
 #include "gravelsim/util/suggest.hpp"
 
 namespace gravelsim::elements {
@@ -76,23 +77,7 @@ public:
         : Element(std::move(name), loc), a_(a), b_(b), controller_(std::move(controller)),
           controller_loc_(controller_loc), gain_(gain) {}
     void resolve(const Circuit& circuit, Diagnostics& diags) override {
-        const Element* e = circuit.find_element(controller_);
-        if (e == nullptr) {
-            // Suggest only elements that could control (the F/H itself cannot).
-            std::vector<std::string> candidates;
-            for (const auto& other : circuit.elements())
-                if (other->branch()) candidates.push_back(other->name());
-            diags.error(controller_loc_, fmt::format("{}: unknown controlling source '{}'{}", name(), controller_,
-                                                     did_you_mean(controller_, candidates)));
-            return;
-        }
-        if (!e->branch()) {
-            diags.error(controller_loc_, fmt::format("{}: '{}' is a {}, which has no branch current; the "
-                                                     "controlling element must be a V source (or L, E, H)",
-                                                     name(), controller_, e->kind()));
-            return;
-        }
-        control_ = *e->branch();
+        if (auto branch = controlling_branch(circuit, diags, name(), controller_, controller_loc_)) control_ = *branch;
     }
     std::pair<Unknown, Unknown> terminals() const override { return {a_, b_}; }
 
@@ -211,12 +196,25 @@ Outputs read_outputs(CardReader& reader) {
     return out;
 }
 
+// Inside an X instance with m= (BuildContext::multiplicity), the forms whose
+// copies gravelsim does not build: refused with what to write instead.
+bool refuse_multiplied_form(CardReader& reader, std::string_view form) {
+    const double copies = reader.context().multiplicity();
+    if (copies == 1.0) return false;
+    reader.error(reader.loc(), fmt::format("{}: the {} form inside a subcircuit instance with m={:g} is not "
+                                           "multiplied by gravelsim (ngspice 39 takes {:g} copies in parallel): "
+                                           "write the law multiplied by {:g}, or drop m= from the instance",
+                                           reader.context().qualified(reader.name()), form, copies, copies, copies));
+    return true;
+}
+
 }  // namespace
 
 std::unique_ptr<Element> build_vcvs(CardReader& reader) {
     if (has_value_expression(reader)) return build_value_source(reader, true);
     Outputs out = read_outputs(reader);
     if (out.polynomial) return std::move(out.element);
+    if (has_table_form(reader)) return out.a && out.b ? build_table_source(reader, *out.a, *out.b, true) : nullptr;
     auto t = read_voltage_controlled(reader, "voltage gain", out.a, out.b);
     bool clean = reader.finish();
     if (!t || !clean) return nullptr;
@@ -226,27 +224,33 @@ std::unique_ptr<Element> build_vcvs(CardReader& reader) {
 }
 
 std::unique_ptr<Element> build_vccs(CardReader& reader) {
-    if (has_value_expression(reader)) return build_value_source(reader, false);
+    if (has_value_expression(reader))
+        return refuse_multiplied_form(reader, "VALUE=") ? nullptr : build_value_source(reader, false);
     Outputs out = read_outputs(reader);
-    if (out.polynomial) return std::move(out.element);
+    if (out.polynomial) return refuse_multiplied_form(reader, "POLY") ? nullptr : std::move(out.element);
+    if (has_table_form(reader)) {
+        if (!out.a || !out.b || refuse_multiplied_form(reader, "TABLE")) return nullptr;
+        return build_table_source(reader, *out.a, *out.b, false);
+    }
     auto t = read_voltage_controlled(reader, "transconductance", out.a, out.b);
     // ngspice's m= (parallel copies) exists on G and F, not on E and H.
     auto m = reader.option("m");
     bool clean = reader.finish({"m"});
     if (!t || !clean) return nullptr;
     return std::make_unique<Vccs>(reader.context().qualified(reader.name()), reader.loc(), t->a, t->b, t->c, t->d,
-                                  t->gain * m.value_or(1.0));
+                                  t->gain * m.value_or(1.0) * reader.context().multiplicity());
 }
 
 std::unique_ptr<Element> build_cccs(CardReader& reader) {
     Outputs out = read_outputs(reader);
-    if (out.polynomial) return std::move(out.element);
+    if (out.polynomial) return refuse_multiplied_form(reader, "POLY") ? nullptr : std::move(out.element);
     auto t = read_current_controlled(reader, "current gain", out.a, out.b);
     auto m = reader.option("m");
     bool clean = reader.finish({"m"});
     if (!t || !clean) return nullptr;
     return std::make_unique<Cccs>(reader.context().qualified(reader.name()), reader.loc(), t->a, t->b,
-                                  std::move(t->controller), t->controller_loc, t->gain * m.value_or(1.0));
+                                  std::move(t->controller), t->controller_loc,
+                                  t->gain * m.value_or(1.0) * reader.context().multiplicity());
 }
 
 std::unique_ptr<Element> build_ccvs(CardReader& reader) {

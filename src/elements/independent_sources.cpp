@@ -92,6 +92,9 @@ public:
     // At the context's derivative order, so that a delay line sensing this
     // source can differentiate its own output exactly.
     std::optional<double> current(const SolutionView&, const SourceContext& ctx) const override {
+        // At a .dc point the sweep's value, a constant there.
+        for (const SweptSource& s : ctx.swept)
+            if (s.source == this) return ctx.derivative == 0 ? s.value : 0.0;
         return spec_.transient->nth_derivative(ctx.t, ctx.derivative);
     }
     std::optional<LinearSignal> linear_current() const override { return LinearSignal{{}, this, 1.0}; }

@@ -2,6 +2,7 @@
 // The numerics every pn junction shares, in DC and transient alike: the
 // step limiting of SPICE's Newton (forward and in breakdown) and an
 // exponential that cannot overflow.
+#include <algorithm>
 #include <cmath>
 
 namespace gravelsim::elements {
@@ -20,10 +21,13 @@ inline double limit_forward(double v_new, double v_old, double vte, double vcrit
 
 // The junction voltage of a Newton update, limited as ngspice's diode does:
 // forward above vcrit, and in breakdown (below -breakdown + 10 Vte) the same
-// law applied to the voltage beyond the knee. `breakdown` is +inf without BV.
-inline double limit_junction(double v_new, double v_old, double vte, double vcrit, double breakdown) {
-    if (std::isfinite(breakdown) && v_new < std::min(0.0, -breakdown + 10 * vte)) {
-        const double beyond = limit_forward(-(v_new + breakdown), -(v_old + breakdown), vte, vcrit);
+// law applied to the voltage beyond the knee, whose exponential has its own
+// slope voltage `vte_breakdown` (NBV Vt). `breakdown` is +inf without BV.
+inline double limit_junction(double v_new, double v_old, double vte, double vcrit, double breakdown,
+                             double vte_breakdown) {
+    if (std::isfinite(breakdown) && v_new < std::min(0.0, -breakdown + 10 * vte_breakdown)) {
+        const double beyond =
+            limit_forward(-(v_new + breakdown), -(v_old + breakdown), vte_breakdown, vcrit);
         return -(beyond + breakdown);
     }
     return limit_forward(v_new, v_old, vte, vcrit);
@@ -37,15 +41,15 @@ inline double limit_junction(double v_new, double v_old, double vte, double vcri
 // circuit lies beyond.
 inline constexpr double exp_limit = 80.0;
 struct Exponential {
-    double value, slope;  // e^x and d/dx
+    double value, slope, curvature;  // e^x, d/dx and d2/dx2 (zero on the straight line)
 };
 inline Exponential safe_exp(double x) {
     if (x <= exp_limit) {
         const double e = std::exp(x);
-        return {e, e};
+        return {e, e, e};
     }
     const double e = std::exp(exp_limit);
-    return {e * (1 + (x - exp_limit)), e};
+    return {e * (1 + (x - exp_limit)), e, 0.0};
 }
 
 }  // namespace gravelsim::elements

@@ -274,7 +274,6 @@ std::unique_ptr<Element> build_displacement(CardReader& reader) {
     }
     SourceSpec velocity;
     velocity.transient = make_derivative_waveform(height);
-    velocity.dc = velocity.transient->value(0.0);
     if (spec) {
         velocity.ac_magnitude = spec->ac_magnitude;
         velocity.ac_phase_degrees = spec->ac_phase_degrees;
@@ -304,7 +303,6 @@ std::unique_ptr<Element> build_road_force(CardReader& reader) {
     // An input replaces the road height under this wheel; the force stays k y.
     spec.transient = make_scaled_waveform(
         reader.context().external_or(reader.context().qualified(reader.name()), road.waveform), *k);
-    spec.dc = spec.transient->value(0.0);
     SourcePart input{mechanical_part(MechanicalPart::Kind::road_force, nodes->first, nodes->second, *k),
                      std::move(road.sampling)};
     return make_current_source(reader.context().qualified(reader.name()), reader.loc(), nodes->second, nodes->first,

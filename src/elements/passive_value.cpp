@@ -171,6 +171,10 @@ std::optional<TwoTerminal> read_two_terminal(CardReader& reader, PassiveKind kin
         for (std::optional<double>* v : {&value, &ac_value})
             if (*v) **v = std::string_view(name) == "m" && t.m_divides ? **v / *f : **v * *f;
     }
+    // The m= of enclosing X instances, as ngspice 39 applies it.
+    if (const double copies = reader.context().multiplicity(); copies != 1.0)
+        for (std::optional<double>* v : {&value, &ac_value})
+            if (*v) **v = t.m_divides ? **v / copies : **v * copies;
     if (!a || !b || !ok || !value) return std::nullopt;
     return TwoTerminal{*a, *b, *value, ac_value};
 }

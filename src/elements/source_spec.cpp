@@ -9,10 +9,31 @@ namespace {
 
 constexpr const char* source_functions[] = {"sin", "pulse", "pwl", "exp", "sffm", "am", "trnoise", "trrandom"};
 
+// ngspice's inputs of its .disto analysis: DISTOF1 [mag [phase]], DISTOF2 ...
+bool is_distortion_keyword(std::string_view word) { return iequals(word, "distof1") || iequals(word, "distof2"); }
+
+// ngspice 39 reads `sine` as another spelling of `sin` (decks from PSpice
+// and LTspice users write it so).
+bool is_sin_alias(std::string_view word) { return iequals(word, "sine"); }
+
 bool is_source_function(std::string_view word) {
+    if (is_sin_alias(word)) return true;
     for (const char* f : source_functions)
         if (iequals(word, f)) return true;
     return false;
+}
+
+// The function's kind, lower-case, with aliases resolved.
+std::string function_kind(std::string_view written) { return is_sin_alias(written) ? "sin" : to_lower(written); }
+
+// The next item begins another part of the source's description (a keyword
+// or a transient function), or there is no next item: a bare `DC` or `AC`
+// before it has no value written.
+bool starts_next_part(const netlist::Item* next) {
+    if (next == nullptr || next->kind == netlist::Item::Kind::call) return true;
+    if (next->kind != netlist::Item::Kind::value || next->value.braced) return false;
+    const std::string& word = next->value.text;
+    return iequals(word, "dc") || iequals(word, "ac") || is_source_function(word) || is_distortion_keyword(word);
 }
 
 // The function's arguments, numbers as written (the call's, or the values
@@ -72,9 +93,6 @@ struct FunctionText {
     std::vector<netlist::Value> args;
 };
 
-// ngspice's inputs of its .disto analysis: DISTOF1 [mag [phase]], DISTOF2 ...
-bool is_distortion_keyword(std::string_view word) { return iequals(word, "distof1") || iequals(word, "distof2"); }
-
 bool is_plain_value(const netlist::Item* item) {
     return item != nullptr && item->kind == netlist::Item::Kind::value && !item->value.braced &&
            !iequals(item->value.text, "dc") && !iequals(item->value.text, "ac") &&
@@ -95,7 +113,7 @@ bool skip_distortion_input(CardReader& reader, const netlist::Item& keyword, boo
 // A bare function name (`SIN 0 1 1K`, ngspice's form without parentheses)
 // takes the plain values after it, up to a keyword or an assignment.
 FunctionText bare_function(CardReader& reader, const netlist::Item& name) {
-    FunctionText f{to_lower(name.value.text), name.value.text, name.loc, name.loc, {}};
+    FunctionText f{function_kind(name.value.text), name.value.text, name.loc, name.loc, {}};
     while (const netlist::Item* next = reader.peek()) {
         if (next->kind != netlist::Item::Kind::value) break;
         const std::string& word = next->value.text;
@@ -134,7 +152,7 @@ std::optional<SourceSpec> read_source_spec(CardReader& reader, bool spice_suffix
     while (const netlist::Item* item = reader.peek()) {
         if (item->kind == netlist::Item::Kind::call) {
             reader.next();
-            take_function(FunctionText{to_lower(item->name), item->name, item->name_loc, item->loc, item->args});
+            take_function(FunctionText{function_kind(item->name), item->name, item->name_loc, item->loc, item->args});
             continue;
         }
         if (!item->value.braced && is_source_function(item->value.text)) {
@@ -149,20 +167,29 @@ std::optional<SourceSpec> read_source_spec(CardReader& reader, bool spice_suffix
             continue;
         }
         if (reader.accept_keyword("dc")) {
+            // ngspice 39: a `DC` with no value before the next part is DC 0.
+            if (starts_next_part(reader.peek())) {
+                spec.dc = 0;
+                have_dc = true;
+                continue;
+            }
             auto v = reader.next_number("DC value", spice_suffixes);
             if (v) { spec.dc = *v; have_dc = true; }
             else ok = false;
             continue;
         }
         if (reader.accept_keyword("ac")) {
+            // ngspice 39: an `AC` with no magnitude (`AC SIN(...)`) is AC 1.
+            if (starts_next_part(reader.peek())) {
+                spec.ac_magnitude = 1;
+                continue;
+            }
             auto mag = reader.next_number("AC magnitude", spice_suffixes);
             if (!mag) { ok = false; continue; }
             spec.ac_magnitude = *mag;
             const netlist::Item* next = reader.peek();
             // An AC phase is the next plain value, if it is not a keyword or function.
-            if (next != nullptr && next->kind == netlist::Item::Kind::value && !iequals(next->value.text, "dc") &&
-                !iequals(next->value.text, "ac") && !is_source_function(next->value.text) &&
-                !is_distortion_keyword(next->value.text)) {
+            if (!starts_next_part(next) && next->kind == netlist::Item::Kind::value) {
                 auto phase = reader.next_number("AC phase", spice_suffixes);
                 if (phase) spec.ac_phase_degrees = *phase;
                 else ok = false;

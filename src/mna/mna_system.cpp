@@ -24,7 +24,21 @@ MnaSystem::MnaSystem(const Circuit& circuit) : circuit_(circuit), dae_(stamped(c
 void MnaSystem::sources(const SourceContext& ctx, std::span<double> b) const {
     std::fill(b.begin(), b.end(), 0.0);
     SourceVector vector(b);
-    for (const Element* e : sourcing_) e->add_sources(ctx, vector);
+    std::vector<double> weights;
+    for (const Element* e : sourcing_) {
+        const auto held = std::find_if(ctx.swept.begin(), ctx.swept.end(),
+                                       [e](const SweptSource& s) { return s.source == e; });
+        if (held == ctx.swept.end()) {
+            e->add_sources(ctx, vector);
+            continue;
+        }
+        // A swept source is constant at its point: its derivatives are zero.
+        if (ctx.derivative != 0) continue;
+        weights.assign(b.size(), 0.0);
+        SourceVector unit(weights);
+        e->add_source_weights(unit);
+        for (std::size_t i = 0; i < b.size(); ++i) b[i] += held->value * weights[i];
+    }
 }
 
 void MnaSystem::residual(const SourceContext& ctx, std::span<const double> x, std::span<const double> xdot,

@@ -342,25 +342,24 @@ bool NonlinearDae::cross_roots(std::span<const int> found, double t, std::span<c
 }
 
 bool NonlinearDae::settle_modes(double t, std::span<const double> x) {
-    bool changed = false;
-    LoadPoint at{t, x, false};
-    for (std::size_t i = 0; i < loads_.size(); ++i) {
-        if (loads_[i]->mode_count() == 0) continue;
-        at.modes = modes_of(i);
-        std::span<int> modes(modes_.data() + first_mode_[i], first_mode_[i + 1] - first_mode_[i]);
-        changed = loads_[i]->settle_modes(at, modes) || changed;
-    }
-    return changed;
+    return update_modes(t, x, &NonlinearLoad::settle_modes);
 }
 
 bool NonlinearDae::hold_relations(double t, std::span<const double> x) {
+    return update_modes(t, x, &NonlinearLoad::hold_relations);
+}
+
+// Each element changes a copy of its modes, so that its law reads the modes
+// it had (LoadPoint::modes) while it writes the new ones.
+bool NonlinearDae::update_modes(double t, std::span<const double> x, ModeUpdate update) {
     bool changed = false;
     LoadPoint at{t, x, false};
+    std::vector<int> modes;
     for (std::size_t i = 0; i < loads_.size(); ++i) {
         if (loads_[i]->mode_count() == 0) continue;
         at.modes = modes_of(i);
-        std::vector<int> modes(at.modes.begin(), at.modes.end());
-        if (!loads_[i]->hold_relations(at, modes)) continue;
+        modes.assign(at.modes.begin(), at.modes.end());
+        if (!((*loads_[i]).*update)(at, modes)) continue;
         std::copy(modes.begin(), modes.end(), modes_.begin() + static_cast<std::ptrdiff_t>(first_mode_[i]));
         changed = true;
     }

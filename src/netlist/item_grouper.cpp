@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "gravelsim/util/suggest.hpp"
+
 namespace gravelsim::netlist::detail {
 
 namespace {
@@ -140,8 +142,56 @@ void ItemGrouper::collect_args(std::size_t open, Item& item) const {
     }
 }
 
+bool ItemGrouper::holds_only_words(std::size_t open) const {
+    for (std::size_t k = open + 1; k < match_[open]; ++k)
+        if (tokens_[k].kind != TokenKind::word) return false;
+    return match_[open] > open + 1;
+}
+
+bool ItemGrouper::group_table(std::size_t table, std::vector<Item>& out) {
+    const std::size_t n = tokens_.size();
+    const Token& keyword = tokens_[table];
+    std::size_t i = table + 1;
+    if (i >= n || tokens_[i].kind != TokenKind::expression) {
+        diags_.error(i < n ? tokens_[i].loc : keyword.loc,
+                     "TABLE needs its controlling expression in braces next: TABLE {v(in)} = (x1, y1) (x2, y2) ...");
+        return false;
+    }
+    Item item;
+    item.kind = Item::Kind::call;
+    item.name = std::string(keyword.text);
+    item.name_loc = keyword.loc;
+    item.args.push_back(value_of(i));
+    ++i;
+    if (i < n && tokens_[i].kind == TokenKind::equals) ++i;
+    bool ok = true;
+    for (; i < n; i = match_[i] == npos ? n : match_[i] + 1) {
+        if (tokens_[i].kind != TokenKind::lparen) {
+            diags_.error(tokens_[i].loc, "a TABLE point is a pair in parentheses, (x, y), as ngspice 39 reads them");
+            ok = false;
+            break;
+        }
+        if (match_[i] == npos) return false;  // reported by match_parens
+        Item point;
+        collect_args(i, point);
+        if (point.args.size() != 2) {
+            diags_.error(span_loc(i, match_[i]), fmt::format("a TABLE point is a pair (x, y); this one holds {} "
+                                                             "value{}",
+                                                             point.args.size(), point.args.size() == 1 ? "" : "s"));
+            ok = false;
+            continue;
+        }
+        for (Value& v : point.args) item.args.push_back(std::move(v));
+    }
+    item.loc = span_loc(table, n - 1);
+    out.push_back(std::move(item));
+    return ok;
+}
+
 std::size_t ItemGrouper::parse_rhs(std::size_t equals, RhsRule rule, Item& item) {
     const std::size_t n = tokens_.size();
+    if (rule == RhsRule::behavioural)
+        rule = iequals(item.name, "v") || iequals(item.name, "i") ? RhsRule::param : RhsRule::adjacent;
     const std::size_t first = equals + 1;
     std::size_t end = first;
     if (rule == RhsRule::adjacent) {
@@ -169,7 +219,7 @@ std::size_t ItemGrouper::parse_rhs(std::size_t equals, RhsRule rule, Item& item)
     return end;
 }
 
-void ItemGrouper::group(std::size_t from, RhsRule rule, std::vector<Item>& out) {
+void ItemGrouper::group(std::size_t from, RhsRule rule, std::vector<Item>& out, BareParens parens) {
     const std::size_t n = tokens_.size();
     out.reserve(out.size() + std::min<std::size_t>(n - std::min(from, n), 8));
     std::size_t i = from;
@@ -186,7 +236,19 @@ void ItemGrouper::group(std::size_t from, RhsRule rule, std::vector<Item>& out) 
                 continue;
             case TokenKind::lparen:
                 if (match_[i] == npos) return;
-                diags_.error(t.loc, "unexpected '(' without a name before it");
+                if (parens == BareParens::node_list && holds_only_words(i)) {
+                    for (std::size_t k = i + 1; k < match_[i]; ++k) {
+                        Item& node = out.emplace_back();
+                        node.loc = tokens_[k].loc;
+                        node.value = value_of(k);
+                    }
+                } else if (parens == BareParens::node_list) {
+                    diags_.error(t.loc, "unexpected '(' without a name before it: a parenthesised node list "
+                                        "(PSpice's `(a b)`, which ngspice reads as the nodes a b) holds node names "
+                                        "only, separated by spaces");
+                } else {
+                    diags_.error(t.loc, "unexpected '(' without a name before it");
+                }
                 i = match_[i] + 1;
                 continue;
             case TokenKind::expression: {

@@ -18,6 +18,17 @@ enum class RhsRule {
     // Everything up to the next `name=` at paren depth 0 (.param, .func,
     // subckt params, X instance lines): `.param c = a * 2 + 1 d = 3`.
     param,
+    // A B source: adjacent, but its expression keys V and I reach as param
+    // does, since ngspice reads `V = ( v(a) > v(b) ) ? 1 : 0` unbraced.
+    behavioural,
+};
+
+// What a '(' with no name before it may be on this card.
+enum class BareParens {
+    refused,
+    // An element card: PSpice's parenthesised node list, `E1 (out 0) (in 0) 2`,
+    // read as its node names, as ngspice 39 reads it.
+    node_list,
 };
 
 // Groups the tokens of one card into Items. reset() checks the parentheses of
@@ -32,12 +43,18 @@ public:
     void reset(const LogicalLine& line, std::span<const Token> tokens);
 
     // Appends the items of tokens [from, size()) to `out`.
-    void group(std::size_t from, RhsRule rule, std::vector<Item>& out);
+    void group(std::size_t from, RhsRule rule, std::vector<Item>& out, BareParens parens = BareParens::refused);
 
     [[nodiscard]] std::size_t size() const { return tokens_.size(); }
     [[nodiscard]] const Token& token(std::size_t i) const { return tokens_[i]; }
     // Index of the ')' closing the '(' at i; npos if unbalanced (already reported).
     [[nodiscard]] std::size_t match(std::size_t i) const { return match_[i]; }
+
+    // ngspice's `TABLE {expr} [=] (x1, y1) (x2, y2) ...` of E and G, from the
+    // TABLE word at `table` to the end of the card: one call item named as
+    // written, whose arguments are the expression and then x1, y1, x2, ...
+    // Malformed points are reported; false if anything was.
+    bool group_table(std::size_t table, std::vector<Item>& out);
 
     // True if tokens at i read `name =` or `name(...) =`.
     [[nodiscard]] bool starts_assignment(std::size_t i) const { return assignment_equals(i) != npos; }
@@ -60,6 +77,8 @@ private:
     // One call argument or adjacent run starting at i; returns the index past it.
     [[nodiscard]] std::size_t unit_end(std::size_t i) const;
     void collect_args(std::size_t open, Item& item) const;
+    // The '(' at `open` closes on plain words only (a node list).
+    [[nodiscard]] bool holds_only_words(std::size_t open) const;
     [[nodiscard]] Value joined_value(std::size_t first, std::size_t end) const;
 
     Diagnostics& diags_;

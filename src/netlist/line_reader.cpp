@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include "gravelsim/netlist/lexer.hpp"
-#include "gravelsim/util/suggest.hpp"
 
 namespace gravelsim::netlist {
 
@@ -104,26 +103,6 @@ bool LineReader::next(LogicalLine& out, Diagnostics& diags) {
         if (!scanned.usable) out.unusable = true;
     }
     return true;
-}
-
-bool LineReader::skip_control_block() {
-    std::string_view text = sources_.text(file_);
-    auto is_endc = [&](const Scanned& s) {
-        std::string_view line = text.substr(s.line.offset, s.line.length).substr(s.first_char);
-        std::size_t word_end = 0;
-        while (word_end < line.size() && !is_blank(line[word_end]) && line[word_end] != ';') ++word_end;
-        return iequals(line.substr(0, word_end), ".endc");
-    };
-    if (pending_) {
-        bool found = is_endc(*pending_);
-        pending_.reset();
-        if (found) return true;
-    }
-    Scanned scanned;
-    while (scan(text, scanned, nullptr)) {
-        if (is_endc(scanned)) return true;
-    }
-    return false;
 }
 
 }  // namespace gravelsim::netlist

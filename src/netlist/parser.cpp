@@ -35,9 +35,12 @@ void Parser::parse_top(std::uint32_t file) {
 }
 
 void Parser::run_pass(std::uint32_t file) {
+    control_cards_.clear();
+    saw_analysis_card_ = saw_print_card_ = false;
     includes_.push_back({file_identity(sources_.path(file)), sources_.path(file), std::nullopt});
     parse_body(file, true, std::nullopt);
     includes_.pop_back();
+    finish_control_blocks();
 }
 
 std::vector<Item>& Parser::card_items(std::vector<Item>& kept) {
@@ -124,22 +127,30 @@ Parser::Flow Parser::card(FileContext& ctx, std::span<const Token> tokens, bool 
 }
 
 void Parser::element_card(FileContext& ctx, const Token& first) {
-    // ngspice's `E1 n+ n- TABLE {expr} = (x1, y1) ...` is not an item list at
-    // all: said at TABLE, rather than as a stray '=' and parentheses.
+    // ngspice's `E1 n+ n- TABLE {expr} = (x1, y1) ...` is not an item list:
+    // its points are grouped as one TABLE item after the two nodes.
     const char letter = static_cast<char>(std::toupper(static_cast<unsigned char>(first.text.front())));
     const ItemGrouper& g = ctx.grouper;
-    if ((letter == 'E' || letter == 'G') && g.size() > 3 && g.token(3).kind == TokenKind::word &&
-        iequals(g.token(3).text, "table")) {
-        diags_->error(g.token(3).loc, fmt::format("{}: the TABLE form of {} is not supported; write the table as a B "
-                                                 "source with pwl(), e.g. V={{pwl(v(a), 0, 0, 1, 2)}}",
-                                                 to_lower(std::string(first.text)), letter));
-        return;
-    }
+    const bool table = (letter == 'E' || letter == 'G') && g.size() > 3 && g.token(1).kind == TokenKind::word &&
+                       g.token(2).kind == TokenKind::word && g.token(3).kind == TokenKind::word &&
+                       iequals(g.token(3).text, "table");
     ElementCard card;
     // Instance parameters of a subcircuit are .param-style: `X1 a b amp gain = 2 * g0`.
-    bool instance = first.text.front() == 'x' || first.text.front() == 'X';
+    bool instance = letter == 'X';
+    // `body` is gravelsim's rigid body, not a B source.
+    bool behavioural = letter == 'B' && !iequals(first.text, "body");
     std::vector<Item>& items = card_items(card.items);
-    ctx.grouper.group(1, instance ? RhsRule::param : RhsRule::adjacent, items);
+    if (table) {
+        for (std::size_t node = 1; node < 3; ++node) {
+            Item& item = items.emplace_back();
+            item.loc = g.token(node).loc;
+            item.value = g.value_of(node);
+        }
+        ctx.grouper.group_table(3, items);
+    } else {
+        ctx.grouper.group(1, instance ? RhsRule::param : behavioural ? RhsRule::behavioural : RhsRule::adjacent, items,
+                          BareParens::node_list);
+    }
     finish_items(items);
     if (!building()) return;
     card.name = std::string(first.text);
@@ -164,8 +175,7 @@ Parser::Flow Parser::dot_card(FileContext& ctx, const Token& first, bool lexed_o
     } else if (command == "ends") {
         close_subckt(ctx);
     } else if (command == "control") {
-        diags_->warning(first.loc, "'.control' blocks are not run by gravelsim; ignored up to '.endc'");
-        if (!ctx.reader.skip_control_block()) diags_->error(first.loc, "'.control' is never closed by '.endc'");
+        control_block(ctx, first);
     } else if (command == "endc") {
         diags_->error(first.loc, "'.endc' without a matching '.control'");
     } else if (command == "end") {
@@ -183,6 +193,8 @@ Parser::Flow Parser::dot_card(FileContext& ctx, const Token& first, bool lexed_o
     } else if (command == "lib") {
         include(ctx, true);
     } else {
+        if (is_analysis_command(command)) saw_analysis_card_ = true;
+        if (command == "print") saw_print_card_ = true;
         DotCard card;
         bool param_like = command == "param" || command == "func";
         std::vector<Item>& items = card_items(card.items);
@@ -193,7 +205,7 @@ Parser::Flow Parser::dot_card(FileContext& ctx, const Token& first, bool lexed_o
         // A .print of another analysis is only warned about: its columns too.
         const bool other_print = command == "print" && !items.empty() && items[0].kind == Item::Kind::value &&
                                  !iequals(items[0].value.text, "tran") && !iequals(items[0].value.text, "ac") &&
-                                 !iequals(items[0].value.text, "psd");
+                                 !iequals(items[0].value.text, "psd") && !iequals(items[0].value.text, "dc");
         if (other_print) items.resize(1);
         finish_items(items);
         if (!building()) return Flow::next;

@@ -14,6 +14,9 @@
 
 namespace gravelsim::netlist::detail {
 
+// A dot card's command (lower-case, no dot) that runs an analysis.
+[[nodiscard]] bool is_analysis_command(std::string_view command);
+
 // Reads one netlist and the files it includes into a Netlist. Files are read
 // line by line in a loop; only .include recurses, bounded by the limits.
 class Parser {
@@ -54,6 +57,15 @@ private:
     Flow dot_card(FileContext& ctx, const Token& first, bool lexed_ok);
     void element_card(FileContext& ctx, const Token& first);
 
+    // A .control block, ngspice's interpreter, up to its .endc: its tran, ac,
+    // op and dc commands and the vectors its print and plot commands name are
+    // kept as the dot cards they stand for; every other command is warned
+    // about at its place (control_block.cpp).
+    void control_block(FileContext& ctx, const Token& first);
+    // At the end of a pass: the kept cards join the netlist when it has no
+    // analysis card of its own; else each kept analysis is warned about.
+    void finish_control_blocks();
+
     void open_subckt(FileContext& ctx, bool lexed_ok);
     void close_subckt(FileContext& ctx);
     void report_unclosed(std::size_t base);
@@ -92,6 +104,11 @@ private:
         std::optional<std::string> section;  // a .lib section of the file, or all of it
     };
     std::vector<IncludeEntry> includes_;  // the chain of files being read, top file first
+    // What .control blocks stand for, in order, and what the netlist's own dot
+    // cards already give (seen in this pass).
+    std::vector<DotCard> control_cards_;
+    bool saw_analysis_card_ = false;
+    bool saw_print_card_ = false;
     // Files already read, by identity: the build pass reads exactly the text
     // the first pass checked, even if a file changes on disk meanwhile.
     std::map<std::filesystem::path, std::uint32_t> read_files_;

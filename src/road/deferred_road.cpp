@@ -1,5 +1,7 @@
 #include "deferred_road.hpp"
 
+#include <cmath>
+
 namespace gravelsim::road_detail {
 
 const RoadPaths& DeferredPaths::paths() const {
@@ -19,9 +21,20 @@ public:
     [[nodiscard]] double higher_derivative(double s, int order) const override {
         return made().higher_derivative(s, order);
     }
-    [[nodiscard]] std::vector<double> corners(double s0, double s1) const override { return made().corners(s0, s1); }
+    // Known without the synthesis, so that elaboration's checks for jumps
+    // and the integrator's breakpoints do not make the road.
+    [[nodiscard]] std::vector<double> corners(double s0, double s1) const override {
+        (void)s0;
+        (void)s1;
+        return {};
+    }
+    [[nodiscard]] std::vector<double> knots(double s0, double s1) const override {
+        std::vector<double> out;
+        for (double k = std::ceil(s0 / facts_.spacing); k * facts_.spacing <= s1; k += 1.0)
+            out.push_back(k * facts_.spacing);
+        return out;
+    }
     [[nodiscard]] double antiderivative(double s) const override { return made().antiderivative(s); }
-    [[nodiscard]] std::vector<double> knots(double s0, double s1) const override { return made().knots(s0, s1); }
 
     [[nodiscard]] std::string describe() const override { return facts_.description; }
     [[nodiscard]] double shortest_wavelength() const override { return facts_.shortest_wavelength; }

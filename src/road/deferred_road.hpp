@@ -32,6 +32,9 @@ struct DeferredFacts {
     double shortest_wavelength = 0.0;
     double repeats_after = 0.0;
     int polynomial_degree = -1;
+    // The made profile's sample spacing: its knots are the multiples of it,
+    // and it has no corners (C2 quintic pieces).
+    double spacing = 0.0;
 };
 
 // The left (right = false) or right path of `synthesis`, made on first use.

@@ -122,7 +122,8 @@ road_detail::DeferredFacts facts(const Iso8608Spec& spec, std::size_t grid, std:
     out.description = std::move(description);
     out.shortest_wavelength = 1.0 / spec.n_max;
     // The sampled road's period as it computes it: count times spacing.
-    out.repeats_after = static_cast<double>(grid) * (spec.length / static_cast<double>(grid));
+    out.spacing = spec.length / static_cast<double>(grid);
+    out.repeats_after = static_cast<double>(grid) * out.spacing;
     out.polynomial_degree = 5;
     return out;
 }

@@ -130,6 +130,38 @@ TEST(DiodeDc, DeepBreakdown_GrowsByVteLogOfTheCurrent) {
     EXPECT_NEAR(low.at("v(1)") - high.at("v(1)"), vt * std::log(10.0), 1e-9);
 }
 
+TEST(DiodeDc, VendorDataSheetEntries_AreAcceptedSilentlyAndChangeNothing) {
+    // A PSpice library's D1N914: IAVE, VPK, MFG (a word) and TYPE are not
+    // modelled by any simulator; 1 mA forced gives the Shockley voltage.
+    Solved s = solve("d1n914\nI1 0 1 DC 1m\nD1 1 0 D1N914\n"
+                     ".model D1N914 D(Is=2.52n N=1.752 Iave=200m Vpk=75 mfg=OnSemi type=silicon)\n.op\n.end\n");
+    const double exact =
+        root_of([](double v) { return 2.52e-9 * std::expm1(v / (1.752 * vt)) + 1e-12 * v - 1e-3; }, 0, 1);
+    EXPECT_EQ(s.e->diags.warning_count(), 0u) << s.e->messages();
+    EXPECT_NEAR(s.at("v(1)"), exact, 1e-12);
+}
+
+TEST(DiodeDc, MultiplierOfFour_CarriesFourTimesTheCurrentAtTheSameVoltage) {
+    // M junctions in parallel: 4 mA through M=4 sits where 1 mA sits in one
+    // (GMIN, which M does not scale, shifts it by 1e-12 A of 4 mA).
+    Solved s = solve("m\nI1 0 1 DC 4m\nD1 1 0 dm m=4\n.model dm D(IS=1e-14 N=1.3)\n.op\n.end\n");
+    const double exact =
+        root_of([](double v) { return 4e-14 * std::expm1(v / (1.3 * vt)) + 1e-12 * v - 4e-3; }, 0, 1);
+    EXPECT_NEAR(s.at("v(1)"), exact, 1e-12);
+}
+
+TEST(DiodeDc, AtOneHundredCelsius_SaturationCurrentFollowsEgAndXti) {
+    // IS(T) = IS e^((T/Tnom - 1) EG/(N Vt(T))) (T/Tnom)^(XTI/N), Vt at 373.15 K.
+    Solved s = solve("hot\nI1 0 1 DC 1m\nD1 1 0 dm\n.model dm D(IS=1e-14 N=1.5 EG=1.2 XTI=2)\n"
+                     ".options temp=100\n.op\n.end\n");
+    const double t = 373.15, tnom = 300.15;
+    const double vt_hot = 8.617330337217213e-05 * t;
+    const double is = 1e-14 * std::exp((t / tnom - 1) * 1.2 / (1.5 * vt_hot)) * std::pow(t / tnom, 2 / 1.5);
+    const double exact =
+        root_of([&](double v) { return is * std::expm1(v / (1.5 * vt_hot)) + 1e-12 * v - 1e-3; }, 0, 1);
+    EXPECT_NEAR(s.at("v(1)"), exact, 1e-12);
+}
+
 class KeepResponse final : public AcSink {
 public:
     void row(double f, std::span<const std::complex<double>> x) override {

@@ -114,6 +114,32 @@ TEST(PsdQuarterCar, RmsOfBodyTravelAndTyre_MatchClosedFormIntegralsWithin1e3) {
     EXPECT_LT(awk, 0.9 * arms);
 }
 
+// {expression} of probes: the travel as a difference and the tyre force as
+// k times the tyre's deflection, written as expressions, against the same
+// closed-form integrals (a weighted sum is read as its phasor's sum, so a
+// difference of two correlated responses is not the sum of their PSDs).
+TEST(PsdQuarterCar, LinearExpressions_MatchClosedFormIntegralsWithin1e3) {
+    std::string netlist = quarter_car;
+    netlist.replace(netlist.find(".end\n"), 5,
+                    ".meas psd travel_expr RMS {x(body)-x(wheel)}\n"
+                    ".meas psd tyre_expr RMS {200000*(x(wheel)-x(road))}\n"
+                    ".meas psd mix RMS {0.5*a(body) - 2*a(wheel)}\n.end\n");
+    const auto m = measure(netlist);
+    const double v = 20, a = n_min * v, b = n_max * v;
+    auto rms = [&](const std::function<double(double)>& h2) {
+        return std::sqrt(log_simpson([&](double f) { return h2(f) * gz(f, v); }, a, b));
+    };
+    const double travel = rms([](double f) { return std::norm(quarter(f).body - quarter(f).wheel); });
+    const double tyre = rms([](double f) { return std::norm(kt * (quarter(f).wheel - 1.0)); });
+    const double mix = rms([](double f) {
+        const double w2 = std::pow(2 * pi * f, 2);
+        return std::norm(w2 * (0.5 * quarter(f).body - 2.0 * quarter(f).wheel));
+    });
+    EXPECT_NEAR(m.at("travel_expr") / travel, 1.0, 1e-3) << m.at("travel_expr") << " vs " << travel;
+    EXPECT_NEAR(m.at("tyre_expr") / tyre, 1.0, 1e-3) << m.at("tyre_expr") << " vs " << tyre;
+    EXPECT_NEAR(m.at("mix") / mix, 1.0, 1e-3) << m.at("mix") << " vs " << mix;
+}
+
 // The Norton form (roadforce k y beside a spring to the frame) is the same car.
 TEST(PsdQuarterCar, NortonForm_GivesTheDisplacementFormsRms) {
     std::string norton = quarter_car;

@@ -100,7 +100,9 @@ INSTANTIATE_TEST_SUITE_P(GoldenAc, NgspiceAc,
                                            AcCrossCheck{"rc_ac_keywords.cir", "dec 10 1 1meg"},
                                            AcCrossCheck{"resistor_ac_value.cir", "dec 10 1 1meg"},
                                            AcCrossCheck{"rlc_ac.cir", "oct 8 10 100k"},
-                                           AcCrossCheck{"halfcar_ac.cir", "lin 200 0.05 10"}),
+                                           AcCrossCheck{"halfcar_ac.cir", "lin 200 0.05 10"},
+                                           AcCrossCheck{"dialect_ac_magnitude.cir", "dec 10 1 1meg"},
+                                           AcCrossCheck{"diode_junction_ac.cir", "dec 5 1k 100meg"}),
                          [](const auto& info) {
                              std::string name = info.param.file;
                              return name.substr(0, name.find('.'));

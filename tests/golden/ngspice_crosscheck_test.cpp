@@ -128,6 +128,9 @@ INSTANTIATE_TEST_SUITE_P(
                       CrossCheck{"diode_rectifier.cir", "1u 300u 0 10n"},
                       CrossCheck{"diode_clipper.cir", "5u 3m 0 50n"},
                       CrossCheck{"diode_ic_hold.cir", "10u 3m 0 20n"},
+                      CrossCheck{"diode_d1n914.cir", "50n 30u 0 1n"},
+                      CrossCheck{"diode_d1n914_isr.cir", "50n 30u 0 1n"},
+                      CrossCheck{"diode_zener_clipper.cir", "0.5u 150u 0 5n"},
                       CrossCheck{"source_forms.cir", "10u 3m 0 0.2u"},
                       CrossCheck{"exp_sffm.cir", "5u 3m 0 5n"},
                       CrossCheck{"pwl_delay_repeat.cir", "5u 3m 0 0.1u"},
@@ -143,7 +146,16 @@ INSTANTIATE_TEST_SUITE_P(
                       CrossCheck{"peer_suite_forms.cir", "10u 3m 0 0.1u"},
                       CrossCheck{"uic_coupled.cir", "0.1m 40m 0 1u uic"},
                       CrossCheck{"poly_sources.cir", "10u 2m 0 0.1u"},
-                      CrossCheck{"transmission_line.cir", "10p 20n 0 0.2p"}),
+                      CrossCheck{"transmission_line.cir", "10p 20n 0 0.2p"},
+                      CrossCheck{"dialect_sine.cir", "10u 3m 0 0.1u"},
+                      CrossCheck{"dialect_ternary.cir", "10u 3m 0 0.1u"},
+                      CrossCheck{"dialect_ac_forms.cir", "10u 3m 0 0.1u"},
+                      CrossCheck{"dialect_paren_nodes.cir", "10u 3m 0 0.1u"},
+                      CrossCheck{"dialect_options_text.cir", "10u 3m 0 0.1u"},
+                      CrossCheck{"dialect_instance_m.cir", "10u 3m 0 0.1u"},
+                      CrossCheck{"dialect_table.cir", "10u 3m 0 0.1u"},
+                      CrossCheck{"dialect_current_switch.cir", "10u 3m 0 10n"},
+                      CrossCheck{"dialect_control_only.cir", "10u 3m 0 0.1u"}),
     [](const ::testing::TestParamInfo<CrossCheck>& info) {
         std::string name = info.param.file;
         name = name.substr(0, name.find('.'));

@@ -9,12 +9,14 @@ import zipfile
 import numpy as np
 import pytest
 
-from conftest import ROOT, read_csv, run_cli
+from conftest import ROOT
 
 fmpy = pytest.importorskip("fmpy", reason="FMPy is not installed (tools/python-env installs it)")
 from fmpy import read_model_description, simulate_fmu  # noqa: E402
 from fmpy.fmi2 import FMU2Slave  # noqa: E402
 from fmpy.validation import validate_fmu  # noqa: E402
+from fmu_support import (Slave, assert_close_to_cli, drive, export, pwl_inputs, run_table,  # noqa: E402
+                         tight_table)
 
 FMU_NETLISTS = ROOT / "tests" / "netlists" / "fmu"
 
@@ -25,43 +27,6 @@ def runtime(cli):
     if not path.exists() or not (cli.parent / "libgravelsim_fmi3.so").exists():
         pytest.skip(f"the FMU runtimes beside {cli} are not built (its configuration found no FMI headers)")
     return path
-
-
-def export(cli, netlist, target, *args):
-    run_cli(cli, "fmu", netlist, "-o", target, *args)
-    return target
-
-
-def run_table(cli, netlist, tmp_path, *args):
-    out = tmp_path / (netlist.stem + ".csv")
-    run_cli(cli, "run", netlist, "-o", out, *args)
-    header, data = read_csv(out)
-    return header, data
-
-
-def tight_table(cli, netlist, tmp_path):
-    """The netlist at reltol = 1e-7 (10^4 times tighter than its own): the reference."""
-    text = netlist.read_text().replace("\n.tran", "\n.options reltol=1e-7\n.tran", 1)
-    tight = tmp_path / (netlist.stem + "_tight.net")
-    tight.write_text(text)
-    return run_table(cli, tight, tmp_path)
-
-
-def on_grid(result, times):
-    """The FMU's rows at the CLI's output times (the first where a time repeats)."""
-    fmu_times = result["time"]
-    index = np.searchsorted(fmu_times, times - 1e-12)
-    assert np.all(np.abs(fmu_times[index] - times) < 1e-9), "the FMU was not sampled on the CLI's grid"
-    return index
-
-
-def assert_close_to_cli(result, header, data, columns, within):
-    index = on_grid(result, data[:, 0])
-    for name in columns:
-        expected = data[:, header.index(name)]
-        got = result[name][index]
-        peak = np.max(np.abs(expected))
-        assert np.max(np.abs(got - expected)) <= within * peak, (name, np.max(np.abs(got - expected)) / peak)
 
 
 def test_validates_and_declares_the_netlist(cli, runtime, tmp_path):
@@ -141,34 +106,11 @@ def test_held_force_input_against_the_closed_form(cli, runtime, tmp_path):
     assert np.max(np.abs(result["x"] - x_exact)) <= 1e-6 * np.max(np.abs(x_exact))
 
 
-def drive_with_derivatives(fmu, input_name, points, step, stop, outputs):
-    """A master that gives the input's value and slope at every communication
-    point (FMPy's simulate_fmu allocates nine input derivatives whatever the
-    number of inputs, so its set_input_derivatives fails here)."""
-    unzipped = fmpy.extract(str(fmu))
-    slave = Slave(unzipped, read_model_description(str(fmu)), "driven")
-    slave.start()
-    times, values = np.array([p[0] for p in points], float), np.array([p[1] for p in points], float)
-    rows = [(0.0, *[slave.get(n) for n in outputs])]
-    n = int(round(stop / step))
-    for k in range(n):
-        t = k * step
-        i = min(np.searchsorted(times, t, side="right") - 1, len(times) - 2)
-        slope = (values[i + 1] - values[i]) / (times[i + 1] - times[i])
-        slave.fmu.setReal([slave.vr[input_name]], [values[i] + slope * (t - times[i])])
-        slave.fmu.setRealInputDerivatives([slave.vr[input_name]], [1], [slope])
-        slave.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
-        rows.append(((k + 1) * step, *[slave.get(n) for n in outputs]))
-    slave.fmu.terminate()
-    slave.fmu.freeInstance()
-    return np.array(rows, dtype=[("time", float)] + [(n, float) for n in outputs])
-
-
 def test_interpolated_input_against_the_closed_form(cli, runtime, tmp_path):
     """A ramp F = c t given as values and derivatives: v = c/b (t - m/b (1 - exp(-b t/m)))."""
     fmu = export(cli, FMU_NETLISTS / "mass_damper.net", tmp_path / "md.fmu", "--input", "fin")
     c = 6.0
-    result = drive_with_derivatives(fmu, "fin", [(0.0, 0.0), (3.0, 3.0 * c)], 0.05, 3.0, ["v"])
+    result = drive(fmu, 0.05, 3.0, ["v"], inputs=pwl_inputs("fin", [(0.0, 0.0), (3.0, 3.0 * c)]))
     m, b = 2.0, 4.0
     t = result["time"]
     exact = c / b * (t - m / b * (1 - np.exp(-b * t / m)))
@@ -195,39 +137,10 @@ def test_road_from_fmpy_equals_the_pwl_road(cli, runtime, tmp_path):
     fmu = export(cli, netlist, tmp_path / "qr.fmu", "--input", "yroad")
     header, data = tight_table(cli, netlist, tmp_path)
     points = [(0, 0), (0.1, 0), (0.12, 0.02), (0.3, 0.02), (0.34, -0.01), (0.6, -0.01), (0.64, 0), (2, 0)]
-    result = drive_with_derivatives(fmu, "yroad", points, 1e-3, 1.5, ["zs", "zu", "f_tyre"])
+    result = drive(fmu, 1e-3, 1.5, ["zs", "zu", "f_tyre"], inputs=pwl_inputs("yroad", points))
     assert_close_to_cli(result, header, data, ["zs", "zu", "f_tyre"], within=1e-5)
     plain_header, plain = run_table(cli, netlist, tmp_path)
     assert_close_to_cli(result, plain_header, plain, ["zs", "zu", "f_tyre"], within=1e-5)
-
-
-def test_a_displacement_input_without_derivatives_is_refused(cli, runtime, tmp_path, capsys):
-    fmu = export(cli, FMU_NETLISTS / "quarter_car_road.net", tmp_path / "qr.fmu", "--input", "yroad")
-    signal = np.array([(0, 0), (0.1, 0), (0.12, 0.02), (1.5, 0.02)], dtype=[("time", float), ("yroad", float)])
-    with pytest.raises(Exception):
-        simulate_fmu(str(fmu), output_interval=1e-3, input=signal, output=["zs"])
-    assert "follows the input's derivative" in capsys.readouterr().out
-
-
-class Slave:
-    """One FMU instance driven by hand through FMPy's FMI 2.0 wrapper."""
-
-    def __init__(self, unzipped, md, name):
-        self.md = md
-        self.vr = {v.name: v.valueReference for v in md.modelVariables}
-        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier,
-                             instanceName=name)
-
-    def start(self, **parameters):
-        self.fmu.instantiate()
-        self.fmu.setupExperiment(startTime=0.0)
-        self.fmu.enterInitializationMode()
-        for name, value in parameters.items():
-            self.fmu.setReal([self.vr[name]], [value])
-        self.fmu.exitInitializationMode()
-
-    def get(self, name):
-        return self.fmu.getReal([self.vr[name]])[0]
 
 
 def test_two_instances_in_one_process(cli, runtime, tmp_path):
@@ -277,7 +190,7 @@ def test_errors_are_fmi2error_with_a_message(cli, runtime, tmp_path, capsys):
         slave.fmu.setReal([slave.vr["fin"]], [math.nan])
     assert "not a finite number" in capsys.readouterr().out
     with pytest.raises(Exception):  # fixed parameters are set before initialisation ends
-        slave.fmu.setReal([slave.vr["m"]], [3.0])
+        slave.fmu.setReal([slave.vr["tend"]], [2.0])
     assert "is fixed" in capsys.readouterr().out
     with pytest.raises(Exception):
         slave.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=2.0)
@@ -347,7 +260,7 @@ def test_fmi3_wrong_token_and_late_parameter_are_errors(cli, runtime, tmp_path, 
     slave.enterInitializationMode(startTime=0.0)
     slave.exitInitializationMode()
     with pytest.raises(Exception):
-        slave.setFloat64([vr["m"]], [3.0])
+        slave.setFloat64([vr["tend"]], [2.0])
     assert "is fixed" in capsys.readouterr().out
     slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.5)
     assert slave.getFloat64([vr["time"]])[0] == pytest.approx(0.5)

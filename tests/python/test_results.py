@@ -109,3 +109,15 @@ def test_options_change_the_run_as_an_options_card_does(root, cli, tmp_path):
     assert not np.array_equal(tight.values, gravelsim.load(source).run().values)
     with pytest.raises(ValueError, match="unknown option 'reltoll'"):
         gravelsim.load(source).run(options={"reltoll": 1e-5})
+
+
+def test_dc_sweep_is_a_table_of_the_swept_source_and_the_printed_columns():
+    # A divider: v(mid) = 3/4 V1 at every point, the closed form.
+    netlist = gravelsim.loads("divider\nV1 in 0 0\nR1 in mid 1k\nR2 mid 0 3k\n.dc V1 -1 1 0.5\n.print dc v(mid)\n"
+                              ".meas dc cross WHEN v(mid)=0.3\n.end\n")
+    result = netlist.run()
+    assert result.dc is not None
+    assert result.dc.columns == ["v1", "v(mid)"]
+    assert np.allclose(result.dc.sweep, [-1, -0.5, 0, 0.5, 1], rtol=0, atol=1e-15)
+    assert np.allclose(result.dc["v(mid)"], 0.75 * result.dc.sweep, rtol=0, atol=1e-12)
+    assert result.meas["cross"] == pytest.approx(0.4, abs=1e-12)

@@ -60,7 +60,7 @@ def test_comfort_refuses_what_the_method_cannot_take():
 
 
 def test_netlist_error_carries_every_diagnostic():
-    text = "bad deck\nR1 a 0\nC1 a 0 1u\nV1 a 0 SINE(0 1 1k)\n.tran 1u 1m\n.end\n"
+    text = "bad deck\nR1 a 0\nC1 a 0 1u\nV1 a 0 SINX(0 1 1k)\n.tran 1u 1m\n.end\n"
     with pytest.raises(gravelsim.NetlistError) as caught:
         gravelsim.loads(text, name="deck.cir")
     error = caught.value
@@ -70,7 +70,7 @@ def test_netlist_error_carries_every_diagnostic():
     first = error.diagnostics[0]
     assert (first.file, first.line, first.column, first.severity) == ("deck.cir", 2, 1, "error")
     assert first.message == "R1: missing resistance"
-    assert any("SINE" in d.message and d.line == 4 for d in error.diagnostics)
+    assert any("SINX" in d.message and d.line == 4 for d in error.diagnostics)
 
 
 def test_bad_parameters_are_netlist_errors_naming_them(root):

@@ -31,6 +31,12 @@ std::vector<std::string> fields_of(const std::string& line) {
     return fields;
 }
 
+std::vector<double> numbers_of(const std::string& line) {
+    std::vector<double> values;
+    for (const auto& field : fields_of(line)) values.push_back(std::strtod(field.c_str(), nullptr));
+    return values;
+}
+
 std::string shell_quoted(const std::string& word) {
     std::string out = "'";
     for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);

@@ -21,6 +21,8 @@ struct Outcome {
 std::string read_file(const fs::path& path);
 std::vector<std::string> lines_of(const std::string& text);
 std::vector<std::string> fields_of(const std::string& line);
+// The comma-separated fields of a CSV row read as numbers (strtod: a header gives zeros).
+std::vector<double> numbers_of(const std::string& line);
 // One word for sh, whatever it holds.
 std::string shell_quoted(const std::string& word);
 // The exit code of a std::system() status, 128 + signal for a killed process.

@@ -48,7 +48,7 @@ std::unique_ptr<Elaborated> elaborate_named(const std::string& name, const std::
     e->circuit = elaborate(parsed, options, e->diags);
     if (!e->diags.has_errors()) {
         const AnalysisSpec& spec = e->circuit->analysis;
-        const bool needs_op = (spec.tran && !spec.tran->uic) || spec.op;
+        const bool needs_op = (spec.tran && !spec.tran->uic) || spec.op || spec.dc;
         const std::size_t before = e->diags.warning_count();
         const ModelCheckOutcome outcome = run_model_checks(*e->circuit, needs_op, e->diags);
         e->model_check_warnings = e->diags.warning_count() - before;

@@ -15,7 +15,6 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -29,15 +28,9 @@ namespace {
 namespace fs = std::filesystem;
 
 using test::lines_of;
+using test::numbers_of;
 using test::Outcome;
 using test::read_file;
-
-std::vector<double> numbers_of(const std::string& line) {
-    std::vector<double> values;
-    std::stringstream in(line);
-    for (std::string field; std::getline(in, field, ',');) values.push_back(std::strtod(field.c_str(), nullptr));
-    return values;
-}
 
 class AnalysisOutputsCli : public test::ScratchDirTest {};
 

@@ -179,8 +179,8 @@ TEST_F(CliTest, NoTranCard_IsBadInputForRunAndForCheckAlike) {
     for (const char* command : {"run", "check"}) {
         Outcome o = run({command, netlist.string()});
         EXPECT_EQ(o.exit_code, 2) << command;
-        EXPECT_NE(o.err.find(netlist.string() + ":1:1: error: nothing to run: the netlist has no .tran, .ac, .psd, "
-                                                ".op or .modes card"),
+        EXPECT_NE(o.err.find(netlist.string() + ":1:1: error: nothing to run: the netlist has no .tran, .ac, .dc, "
+                                                ".psd, .op or .modes card"),
                   std::string::npos)
             << command << ": " << o.err;
     }

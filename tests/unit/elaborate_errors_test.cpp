@@ -44,7 +44,7 @@ bool note_follows(const Elaborated& e, std::string_view error, std::string_view 
 TEST(ElementErrors, UnknownElementLetter_NamesLetterAndCard) {
     auto e = elaborate_text("t\nQ1 a b c model\nR1 a 0 1\n.tran 1u 1m\n");
     EXPECT_TRUE(reported(*e, Severity::error,
-                         "unknown element type 'Q' of 'Q1'; gravelsim knows R C L K V I E F G H B D S and X (subcircuits)", 2,
+                         "unknown element type 'Q' of 'Q1'; gravelsim knows R C L K V I E F G H B D S W and X (subcircuits)", 2,
                          1, "test.cir", Match::prefix));
     EXPECT_EQ(e->diags.error_count(), 1u) << e->messages();
 }
@@ -93,8 +93,6 @@ TEST(ElementErrors, MissingValues_NameTheQuantity) {
         "G1 a 0 c 0\n"
         "F1 a 0 V9\n"
         "H1 a 0 V9\n"
-        "V1 a 0 DC\n"
-        "I1 a 0 AC\n"
         ".tran 1u 1m\n");
     EXPECT_TRUE(error_at(*e, "R1: missing resistance", 2, 1));
     EXPECT_TRUE(error_at(*e, "C1: missing capacitance", 3, 1));
@@ -103,8 +101,12 @@ TEST(ElementErrors, MissingValues_NameTheQuantity) {
     EXPECT_TRUE(error_at(*e, "G1: missing transconductance", 6, 1));
     EXPECT_TRUE(error_at(*e, "F1: missing current gain", 7, 1));
     EXPECT_TRUE(error_at(*e, "H1: missing transresistance", 8, 1));
-    EXPECT_TRUE(error_at(*e, "V1: missing DC value", 9, 1));
-    EXPECT_TRUE(error_at(*e, "I1: missing AC magnitude", 10, 1));
+}
+
+// ngspice 39 takes a bare DC as DC 0 and a bare AC as AC 1 (tests/netlists/golden/dialect_ac_magnitude.cir).
+TEST(ElementErrors, BareDcAndAc_AreNgspicesZeroAndOne) {
+    auto e = elaborate_text("t\nV1 a 0 DC\nR1 a 0 1\nI1 a 0 AC\n.tran 1u 1m\n");
+    EXPECT_EQ(e->diags.error_count(), 0u) << e->messages();
 }
 
 TEST(ElementErrors, ZeroCapacitanceInductance_AreRejected_ZeroResistanceIsNgspicesMilliohm) {
@@ -201,8 +203,8 @@ TEST(ControlledSourceErrors, ControllerInsideSubcircuit_IsLookedUpInTheInstance)
 // ---------------------------------------------------------- source functions
 
 TEST(SourceFunctionErrors, UnknownFunction_SuggestsTheClosest) {
-    auto e = elaborate_text("t\nV1 a 0 SINE(0 1 50)\nR1 a 0 1\n.tran 1u 1m\n");
-    EXPECT_TRUE(error_at(*e, "v1: unknown source function 'SINE' (did you mean 'sin'?)", 2, 8));
+    auto e = elaborate_text("t\nV1 a 0 SINX(0 1 50)\nR1 a 0 1\n.tran 1u 1m\n");
+    EXPECT_TRUE(error_at(*e, "v1: unknown source function 'SINX' (did you mean 'sin'?)", 2, 8));
 }
 
 TEST(SourceFunctionErrors, ArgumentCountsAndValues_AreChecked) {
@@ -603,8 +605,8 @@ TEST(PrintErrors, UnknownNamesInsideNamedExpression_PointIntoTheExpression) {
 }
 
 TEST(PrintErrors, OtherAnalysesPrint_IsIgnoredWithAWarning) {
-    auto e = elaborate_text(std::string(print_base) + ".print dc v(out)\n");
-    EXPECT_TRUE(warning_at(*e, "only '.print tran ...', '.print ac ...' and '.print psd ...' are used by gravelsim; this .print is ignored",
+    auto e = elaborate_text(std::string(print_base) + ".print noise v(out)\n");
+    EXPECT_TRUE(warning_at(*e, "only '.print tran ...', '.print dc ...', '.print ac ...' and '.print psd ...' are used by gravelsim; this .print is ignored",
                            6, 1));
     EXPECT_FALSE(e->diags.has_errors()) << e->messages();
 }
@@ -758,14 +760,14 @@ TEST(PrintCard, All_IsEveryNodeVoltageAndBranchCurrentThenTheNamedColumns) {
 TEST(PrintCard, XyceSpellings_AreReadOrSkippedWithAWarning) {
     auto e = test_support::elaborate_text(
         "t\n.subckt s a\nR1 a m 1k\nR2 m 0 1k\n.ends\nV1 1 0 1\nX1 1 s\n.tran 1u 10u\n"
-        ".print tran w(v1) i(x1:r1) v(x1:m) R1:R\n.print dc v(1) {r1:r}\n");
+        ".print tran w(v1) i(x1:r1) v(x1:m) R1:R\n.print noise v(1) {r1:r}\n");
     ASSERT_FALSE(e->diags.has_errors()) << e->messages();
     std::vector<std::string> headers;
     for (const auto& c : e->circuit->outputs) headers.push_back(c.header);
     EXPECT_EQ(headers, (std::vector<std::string>{"w(v1)", "i(x1:r1)", "v(x1:m)"}));
     EXPECT_TRUE(warning_at(*e, "'R1:R' (Xyce's output of a device parameter) is not written by gravelsim; column skipped",
                            9, 36));
-    EXPECT_TRUE(warning_at(*e, "only '.print tran ...', '.print ac ...' and '.print psd ...' are used by gravelsim; this .print is ignored",
+    EXPECT_TRUE(warning_at(*e, "only '.print tran ...', '.print dc ...', '.print ac ...' and '.print psd ...' are used by gravelsim; this .print is ignored",
                            10, 1));
 }
 

@@ -242,25 +242,6 @@ TEST_F(LexerTest, Reader_NulByteIsErrorAndUnusable) {
     EXPECT_EQ(diag_lines(), (Strings{"2:5: error: unexpected NUL byte"}));
 }
 
-TEST_F(LexerTest, Reader_SkipControlBlock) {
-    file_ = sources_.add("lex.cir", ".control\nrun\nplot v(a)\n  .ENDC ; done\nR1 a b 1\n");
-    LineReader reader(sources_, file_, 1 << 20);
-    LogicalLine line;
-    ASSERT_TRUE(reader.next(line, diags_));
-    EXPECT_TRUE(reader.skip_control_block());
-    ASSERT_TRUE(reader.next(line, diags_));
-    EXPECT_EQ(line.parts[0].line, 5u);
-    EXPECT_FALSE(reader.next(line, diags_));
-}
-
-TEST_F(LexerTest, Reader_SkipControlBlockWithoutEndc) {
-    file_ = sources_.add("lex.cir", ".control\nrun\n.endcx\n");
-    LineReader reader(sources_, file_, 1 << 20);
-    LogicalLine line;
-    ASSERT_TRUE(reader.next(line, diags_));
-    EXPECT_FALSE(reader.skip_control_block());
-}
-
 TEST_F(LexerTest, InvalidUtf8_BytesStayInWords) {
     lex("R\xff\xfe a\xc3 b 1\n");
     EXPECT_EQ(texts(), (Strings{"R\xff\xfe", "a\xc3", "b", "1"}));

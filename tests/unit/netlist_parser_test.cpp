@@ -323,10 +323,22 @@ TEST_F(ParserTest, Parens_OnlyOutermostUnclosedReported) {
     EXPECT_EQ(diag_lines(), (Strings{"2:4: error: '(' is never closed"}));
 }
 
-TEST_F(ParserTest, Parens_WithoutNameIsError) {
-    Netlist n = parse("t\nR1 (1k) a {b} (c) d\n");
-    EXPECT_EQ(diag_lines(), (Strings{"2:4: error: unexpected '(' without a name before it",
-                                     "2:15: error: unexpected '(' without a name before it"}));
+TEST_F(ParserTest, Parens_WithoutNameOnAnElementAreItsNodes) {
+    // PSpice's parenthesised node lists, as ngspice 39 reads them.
+    Netlist n = parse("t\nE1 (out 0) (in 0) -10\nR1 (a b) 1k\n");
+    EXPECT_TRUE(diags_.entries().empty());
+    EXPECT_EQ(value_texts(element(n.top, 0).items), (Strings{"out", "0", "in", "0", "-10"}));
+    EXPECT_EQ(value_texts(element(n.top, 1).items), (Strings{"a", "b", "1k"}));
+    expect_loc(element(n.top, 1).items[1].value.loc, 3, 7, 1);
+}
+
+TEST_F(ParserTest, Parens_WithoutNameHoldingMoreThanNamesIsError) {
+    Netlist n = parse("t\nR1 (a {b}) 1k\n.foo (c) d\n");
+    Strings lines = diag_lines();
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_TRUE(lines[0].starts_with("2:4: error: unexpected '(' without a name before it: a parenthesised node list"))
+        << lines[0];
+    EXPECT_EQ(lines[1], "3:6: error: unexpected '(' without a name before it");
 }
 
 TEST_F(ParserTest, Parens_DeepNestingDoesNotRecurse) {
@@ -811,20 +823,54 @@ TEST_F(ParserTest, ParseFile_MissingTopFileIsError) {
 
 // ---------------------------------------------------------------- .control / .end / .lib
 
-TEST_F(ParserTest, Control_SkippedWithOneWarning) {
+TEST_F(ParserTest, Control_UnreadableCommandIgnoredWithAWarning) {
     Netlist n = parse("t\nR1 a b 1\n.control\nrun\nplot v(a) {junk\n.endc\nR2 a b 1\n");
-    EXPECT_EQ(diag_lines(),
-              (Strings{"3:1: warning: '.control' blocks are not run by gravelsim; ignored up to '.endc'"}));
+    EXPECT_EQ(diag_lines(), (Strings{"5:1: warning: this 'plot' command of a .control block cannot be read as a "
+                                     "netlist card; ignored"}));
     ASSERT_EQ(n.top.statements.size(), 2u);
     EXPECT_EQ(element(n.top, 1).name, "R2");
 }
 
 TEST_F(ParserTest, Control_NeverClosedIsError) {
     Netlist n = parse("t\n.control\nrun\nR2 a b 1\n");
-    EXPECT_EQ(diag_lines(),
-              (Strings{"2:1: warning: '.control' blocks are not run by gravelsim; ignored up to '.endc'",
-                       "2:1: error: '.control' is never closed by '.endc'"}));
+    EXPECT_EQ(diag_lines(), (Strings{"4:1: warning: 'r2' in a .control block is not run by gravelsim; ignored",
+                                     "2:1: error: '.control' is never closed by '.endc'"}));
     EXPECT_TRUE(n.top.statements.empty());
+}
+
+TEST_F(ParserTest, Control_AnalysisAndPlotStandForDotCardsWithoutADotAnalysis) {
+    Netlist n = parse("t\nR1 a 0 1\n.control\nset color0=white\ntran 1u 1m\nplot v(a) xlimit 0 1m\n.endc\n");
+    EXPECT_EQ(diag_lines(),
+              (Strings{"4:1: warning: 'set' in a .control block is not run by gravelsim; ignored",
+                       "6:11: warning: 'xlimit 0 1m' of this 'plot' command are not a vector gravelsim prints; "
+                       "ignored"}));
+    ASSERT_EQ(n.top.statements.size(), 3u);
+    const auto& tran = std::get<DotCard>(n.top.statements[1]);
+    EXPECT_EQ(tran.command, "tran");
+    EXPECT_EQ(value_texts(tran.items), (Strings{"1u", "1m"}));
+    expect_loc(tran.loc, 5, 1, 4);
+    const auto& print = std::get<DotCard>(n.top.statements[2]);
+    EXPECT_EQ(print.command, "print");
+    ASSERT_EQ(print.items.size(), 2u);
+    EXPECT_EQ(print.items[0].value.text, "tran");
+    EXPECT_EQ(print.items[1].name, "v");
+}
+
+TEST_F(ParserTest, Control_AnalysisNotRunBesideADotAnalysis) {
+    Netlist n = parse("t\nR1 a 0 1\n.tran 1u 1m\n.control\nac dec 10 1 1k\n.endc\n");
+    EXPECT_EQ(diag_lines(), (Strings{"5:1: warning: 'ac' in a .control block is not run: the netlist's own analysis "
+                                     "cards are (ngspice would run both)"}));
+    ASSERT_EQ(n.top.statements.size(), 2u);
+    EXPECT_EQ(std::get<DotCard>(n.top.statements[1]).command, "tran");
+}
+
+TEST_F(ParserTest, Control_PlotAfterRunPrintsTheNetlistsTransient) {
+    Netlist n = parse("t\nR1 a 0 1\n.tran 1u 1m\n.control\nrun\nplot v(a)\n.endc\n");
+    EXPECT_TRUE(diags_.entries().empty());
+    ASSERT_EQ(n.top.statements.size(), 3u);
+    const auto& print = std::get<DotCard>(n.top.statements[2]);
+    EXPECT_EQ(print.command, "print");
+    EXPECT_EQ(print.items[0].value.text, "tran");
 }
 
 TEST_F(ParserTest, Control_StrayEndcIsError) {
@@ -1006,8 +1052,8 @@ TEST_F(ParserTest, Checked_ABrokenTextBuildsNoTree) {
 
 TEST_F(ParserTest, Checked_WarningsAreReportedOnce) {
     // The tree is built in a second pass over the same text; it must not repeat them.
-    Netlist n = parse("t\n.control\nrun\n.endc\nR1 a 0 1\n");
-    EXPECT_EQ(diag_lines(), (Strings{"2:1: warning: '.control' blocks are not run by gravelsim; ignored up to '.endc'"}));
+    Netlist n = parse("t\n.control\nset x=1\n.endc\nR1 a 0 1\n");
+    EXPECT_EQ(diag_lines(), (Strings{"3:1: warning: 'set' in a .control block is not run by gravelsim; ignored"}));
     EXPECT_EQ(n.top.statements.size(), 1u);
 }
 

@@ -92,6 +92,23 @@ TEST(PsdCards, UnknownWeightingProbeAndOption_ErrorsAtEach) {
                          13, 13));
 }
 
+TEST(PsdCards, Expressions_NamedColumnsAndNonlinearTermsRefusedWhereWritten) {
+    auto e = elaborate_text(car(".road r iso8608 class=C", ".psd dec 10 1 10\n"
+                                                          ".print psd {x(body)-x(wheel)} f={2e5*x(wheel,road)}\n"
+                                                          ".print psd {x(body)*x(wheel)} {x(body)+0.1} {3}\n"));
+    ASSERT_EQ(e->circuit->psd_outputs.size(), 2u) << e->messages();
+    EXPECT_EQ(e->circuit->psd_outputs[0].header, "x(body)-x(wheel)");
+    EXPECT_EQ(e->circuit->psd_outputs[1].header, "f");
+    EXPECT_TRUE(error_at(*e, "{x(body)*x(wheel)} is not a linear combination of its probes; .psd is a linear "
+                             "analysis, so its expressions may only add probes times constants",
+                         11, 13));
+    EXPECT_TRUE(error_at(*e, "{x(body)+0.1} adds the constant 0.1; a PSD is of the random part of a signal, so leave "
+                             "the constant out",
+                         11, 32));
+    EXPECT_TRUE(error_at(*e, "{3} reads no probe; a PSD is of v(), x(), a() or i() or a linear combination of them",
+                         11, 46));
+}
+
 TEST(PsdCards, ClassAsNumber_StepsTheRoadClass) {
     auto e = elaborate_text(car(".road r iso8608 class={4}", ".psd dec 10 1 10\n"));
     EXPECT_EQ(e->diags.error_count(), 0u) << e->messages();

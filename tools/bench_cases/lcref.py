@@ -61,12 +61,12 @@ def read_cards(path):
     return cards
 
 
-def print_probes(cards):
-    """The probes of the .print tran cards, lower-cased, in order."""
+def print_probes(cards, analysis="tran"):
+    """The probes of the .print ANALYSIS cards, lower-cased, in order."""
     probes = []
     for card in cards:
         words = card.split()
-        if len(words) >= 2 and words[0].lower() == ".print" and words[1].lower() == "tran":
+        if len(words) >= 2 and words[0].lower() == ".print" and words[1].lower() == analysis:
             probes += _split_args(" ".join(words[2:]))
     return [p.lower() for p in probes]
 
@@ -79,6 +79,15 @@ def tran_card(cards, params=None):
             values = [evaluate(w, params or {}) for w in words[1:3]]
             return values[0], values[1]
     raise Unsupported("no .tran card")
+
+
+def psd_card(cards, params=None):
+    """(fstart, fstop) of the .psd card (.psd dec|oct|lin N FSTART FSTOP)."""
+    for card in cards:
+        words = _split_args(card)
+        if words and words[0].lower() == ".psd" and len(words) >= 5:
+            return evaluate(words[3], params or {}), evaluate(words[4], params or {})
+    raise Unsupported("no .psd card")
 
 
 def _split_args(text):

@@ -1,4 +1,5 @@
 #pragma once
+#include <span>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,15 @@ struct HeldOperatingPoint {
 };
 HeldOperatingPoint solve_held_operating_point(const MnaSystem& system, const std::vector<NodeInitialCondition>& held,
                                               double t);
+
+// The operating point of one .dc sweep point: the sources of `swept` at
+// their swept values, no .ic holds (as ngspice's DC transfer curve has
+// none). A nonlinear network's Newton starts from `guess` (the last
+// point's solution: continuation) with the operating point's gmin and
+// source stepping behind it; an empty guess starts as the operating point
+// does (.nodeset, the elements' own guesses). Throws SimulationError.
+std::vector<double> solve_swept_operating_point(const MnaSystem& system, std::span<const SweptSource> swept,
+                                                std::vector<double> guess);
 
 // The small-signal equations of a nonlinear network at its DC operating
 // point (with the circuit's .ic holds): G + dF_nl/dx there, and C.

@@ -72,6 +72,24 @@ public:
 std::unique_ptr<SteppedTransient> start_stepped_transient(const MnaSystem& system, const AnalysisSpec& spec,
                                                           TransientSink& sink, bool stop_at_rows);
 
+// Where a co-simulation stood when its network's values changed (a tunable
+// parameter set between steps): the time, the unknowns there (in the
+// system's own numbering) and the running integrals of the .print probes.
+struct ResumePoint {
+    double time = 0.0;
+    std::vector<double> x;
+    std::vector<double> integrals;
+};
+
+// Starts `system` (another elaboration of the same network, with other
+// values) at `from`: the states carried over, the rest made consistent
+// there, the integration restarted at low order; hands `sink` the row at
+// from.time. Refused (SimulationError) for networks with delay lines, whose
+// history the new run would not have.
+std::unique_ptr<SteppedTransient> resume_stepped_transient(const MnaSystem& system, const AnalysisSpec& spec,
+                                                           TransientSink& sink, bool stop_at_rows,
+                                                           const ResumePoint& from);
+
 // The output grid of a .tran card.
 std::vector<double> output_grid(const TranSpec& tran);
 

@@ -1,6 +1,7 @@
 #pragma once
 #include <complex>
 #include <memory>
+#include <vector>
 #include <span>
 #include <string>
 
@@ -29,6 +30,9 @@ enum class AcPart { magnitude, phase, decibel, real, imaginary };
 AcProbePtr make_node_ac_probe(AcQuantity quantity, AcPart part, Unknown a, Unknown b);
 // nullptr if the element's current is not a linear function of the state.
 AcProbePtr make_current_ac_probe(const Element& element, AcPart part);
+// sum_k gains[k] terms[k]: the phasor of a linear combination of probes
+// ({x(a)-0.5*x(b)} of .print psd); value() is its magnitude.
+AcProbePtr make_linear_combination_ac_probe(std::vector<AcProbePtr> terms, std::vector<double> gains);
 
 struct AcOutputColumn {
     std::string header;

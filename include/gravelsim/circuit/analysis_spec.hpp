@@ -89,8 +89,33 @@ struct StepAxis {
     SourceLoc loc, name_loc;
 };
 
+// .dc SRC START STOP STEP [SRC2 START2 STOP2 STEP2] (ngspice syntax): the
+// DC transfer curve over independent V and I sources, TEMP or a .param
+// (PARAM NAME, gravelsim's extension), the first axis varying fastest
+// (analysis/dc_sweep.hpp lays out its points).
+struct DcAxis {
+    // A source is set on the built network; TEMP and PARAM are spent when the
+    // elements are built, so each of their values is an elaboration of its own.
+    enum class Kind { source, temperature, parameter };
+    Kind kind = Kind::source;
+    std::string source;  // lower-case: flattened element name, "temp", or the parameter's name
+    double start = 0, stop = 0, step = 0;  // step != 0 and towards stop (the elaborator's checks)
+    SourceLoc loc;
+};
+
+struct DcSpec {
+    std::vector<DcAxis> axes;  // 1 or 2; axes[0] is the inner sweep
+    [[nodiscard]] bool reelaborates() const {
+        for (const DcAxis& a : axes)
+            if (a.kind != DcAxis::Kind::source) return true;
+        return false;
+    }
+    SourceLoc loc;
+};
+
 struct AnalysisSpec {
     std::optional<TranSpec> tran;
+    std::optional<DcSpec> dc;
     std::optional<AcSpec> ac;
     // .psd dec|oct|lin N FSTART FSTOP: the random-vibration analysis's
     // printed grid (its .meas psd integrate adaptively, off this grid).

@@ -48,6 +48,7 @@ public:
         std::string name;
         double value;
         bool derived;
+        SourceLoc loc{};  // its name on the .param card: an FMU's description is the comment there
     };
     std::vector<ParameterValue> parameters;
     // Files the cards read (curve tables, CSV roads), as opened.
@@ -56,9 +57,13 @@ public:
     // Appends every node voltage, then every branch current, as columns:
     // the table without any .print tran, and `.print tran all`'s.
     void add_every_signal_output();
+    // The same columns appended to another table (.print dc all, .dc without .print dc).
+    void add_every_signal_column(std::vector<OutputColumn>& into) const;
     // Signals whose running integral the integrator carries along (x(node),
     // e(element)); IntegralProbe q reads the integral of integrands[q].
     std::vector<ProbePtr> integrands;
+    std::vector<OutputColumn> dc_outputs;    // .print dc columns, in order
+    std::vector<Measurement> dc_measurements;  // .meas dc, in order (abscissa: the inner sweep)
     std::vector<AcOutputColumn> ac_outputs;  // .print ac columns, in order
     std::vector<Measurement> measurements;   // .meas tran, in order
     std::vector<Measurement> ac_measurements;  // .meas ac, in order

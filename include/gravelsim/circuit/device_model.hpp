@@ -32,13 +32,16 @@ struct ModelParameter {
     std::vector<std::string_view> aliases = {};
 };
 
-// A model type: the letter ("D"), what it models, its parameters and the
-// ngspice parameters it accepts but does not model (a warning names them).
+// A model type: the letter ("D"), what it models, its parameters, the
+// ngspice parameters it accepts but does not model (a warning names them),
+// and descriptive entries of vendors' libraries that no simulator models
+// (taken silently, their values not even read: MFG=OnSemi is a word).
 struct ModelType {
     std::string_view key;
     std::string_view summary;
     std::vector<ModelParameter> parameters;
     std::vector<std::string_view> ignored;
+    std::vector<std::string_view> descriptive;
 };
 
 // The model types gravelsim knows, in one list (src/elaborate/model_card.cpp).

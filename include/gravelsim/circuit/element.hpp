@@ -98,6 +98,13 @@ struct LinearSignal {
     [[nodiscard]] double state_value(std::span<const double> x) const;
 };
 
+// A point of a .dc sweep: an independent source held at `value` instead of
+// its own DC value (MnaSystem::sources scales its add_source_weights).
+struct SweptSource {
+    const class Element* source = nullptr;
+    double value = 0;
+};
+
 // Context for source evaluation: the time and, for delayed elements, the
 // accepted solution history.
 struct SourceContext {
@@ -107,6 +114,8 @@ struct SourceContext {
     // Which time derivative of B(t) to add (0: B itself). Index reduction
     // needs the derivatives of the sources that fix a state.
     int derivative = 0;
+    // At a .dc sweep's point, the swept sources' values (empty otherwise).
+    std::span<const SweptSource> swept = {};
 };
 
 // One flattened circuit element. Elements only describe themselves: their

@@ -8,6 +8,7 @@
 
 #include "gravelsim/circuit/ac_probe.hpp"
 #include "gravelsim/circuit/probe.hpp"
+#include "gravelsim/circuit/quantity.hpp"
 #include "gravelsim/comfort/iso2631.hpp"
 #include "gravelsim/comfort/total_value.hpp"
 #include "gravelsim/expr/expr.hpp"
@@ -42,11 +43,13 @@ struct Measurement {
         find_at, find_when, when, trig_targ,
         param,  // PARAM='expression' of earlier measurements and parameters
     };
-    enum class Analysis { tran, ac };
+    // dc: over the .dc sweep's first axis, with the transient's probes.
+    enum class Analysis { tran, ac, dc };
     std::string name;  // lower-case
     Kind kind = Kind::max;
     Analysis analysis = Analysis::tran;
     ProbePtr signal;                      // tran channel 0 (may be null)
+    Quantity quantity = Quantity::unknown;  // what tran channel 0 measures (an FMU output's unit)
     std::vector<ProbePtr> more_signals;   // tran channels 1..
     std::vector<AcProbePtr> ac_signals;   // ac channels 0.. (entry 0 may be null)
     std::optional<double> from, to;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "gravelsim/circuit/element.hpp"
+#include "gravelsim/circuit/quantity.hpp"
 #include "gravelsim/circuit/stamp.hpp"
 #include "gravelsim/expr/expr.hpp"
 
@@ -162,6 +163,7 @@ struct OutputColumn {
     std::string header;  // as written, lower-cased: "v(nf)", "zc"
     ProbePtr probe;
     SourceLoc loc;
+    Quantity quantity = Quantity::unknown;  // what it measures, for an FMU's unit
 };
 
 }  // namespace gravelsim

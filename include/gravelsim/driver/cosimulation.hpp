@@ -16,18 +16,34 @@ namespace gravelsim::api {
 
 // What an FMU of the netlist declares, known without integrating.
 struct CoSimulationInterface {
+    // What a variable measures, for the modelDescription: its SI unit
+    // ("N", "m/s2"; empty where none is known) and the comment on its card's
+    // line (empty where there is none).
+    struct Label {
+        std::string unit;
+        std::string description;
+    };
     struct Parameter {
         std::string name;
         double value;  // the netlist's (or the load-time override's)
         bool derived;  // an expression of other parameters: a calculated parameter
+        Label label;
+        // Changing it between steps keeps the network's structure (only
+        // values move), so the integration can restart from the state reached.
+        bool tunable = false;
     };
     struct Input {
         std::string element;  // the independent source, lower-case and flattened
         double start;         // its value at t = 0 as the netlist writes it
+        Label label;
+    };
+    struct Output {
+        std::string name;  // the .print tran column, as the CSV names it
+        Label label;
     };
     std::vector<Parameter> parameters;
     std::vector<Input> inputs;
-    std::vector<std::string> outputs;  // the .print tran columns, as the CSV names them
+    std::vector<Output> outputs;
     // Every file the netlist reads: itself first, its includes, its data files.
     std::vector<std::string> files;
     double tstop = 0;                  // .tran's
@@ -70,6 +86,13 @@ public:
     void set_input(std::size_t index, double value);
     void set_input_slope(std::size_t index, double slope);
     [[nodiscard]] double input(std::size_t index) const;
+    // A top-level .param's new value from time() on: the netlist is
+    // elaborated again with it and the integration restarts from the state
+    // reached (states carried, the rest made consistent). Throws
+    // std::invalid_argument when the value would change the network's
+    // structure (its unknowns, elements, outputs or .tran card), NetlistError
+    // when the netlist refuses it.
+    void set_parameter(std::size_t index, double value);
     // Integrates from time() to time() + h. Throws std::invalid_argument for
     // h <= 0 or a step past stop_time(), SimulationError when the integrator
     // fails (the time reached stays where it was).

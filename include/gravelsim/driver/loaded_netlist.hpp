@@ -59,8 +59,8 @@ struct Measured {
 };
 
 struct RunResult {
-    std::optional<Table> op, tran, ac, psd, modes;
-    std::vector<Measured> measurements;  // .meas tran, then .meas ac, then .meas psd
+    std::optional<Table> op, tran, ac, psd, modes, dc;
+    std::vector<Measured> measurements;  // .meas tran, then .meas ac, then .meas psd, then .meas dc
     std::vector<std::string> warnings;   // the netlist's and the run's, one message each
 };
 

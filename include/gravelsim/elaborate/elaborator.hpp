@@ -1,6 +1,7 @@
 #pragma once
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,9 @@ struct ElaborationOptions {
     // source takes its signal instead of its written time function, and a
     // name that is no such source is an error.
     std::vector<ExternalInput> external_inputs;
+    // The circuit temperature (C) over .temp and .options temp=: one point of
+    // a .dc TEMP sweep.
+    std::optional<double> temperature;
 };
 
 // AST -> flat Circuit: parameters resolved, subcircuits flattened to

@@ -58,6 +58,11 @@ public:
     // or the external signal bound to that name (an FMU input), which then
     // takes written's value at t = 0 as its start value.
     virtual WaveformPtr external_or(const std::string& qualified_name, WaveformPtr written) = 0;
+    // The product of the m= of the X instances the card stands in (1 at the
+    // top level): ngspice 39 makes each R, C, L, G and F of such an instance
+    // that many copies in parallel (the elaborator refuses the kinds it does
+    // not scale).
+    [[nodiscard]] virtual double multiplicity() const = 0;
 };
 
 // Walks the items of one element card: positional values in order, then

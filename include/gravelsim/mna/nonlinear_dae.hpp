@@ -145,6 +145,8 @@ private:
     const DelayedSignals* history_ = nullptr;
     std::vector<std::unique_ptr<LoadBatch>> batches_;
     std::vector<std::size_t> unbatched_;
+    using ModeUpdate = bool (NonlinearLoad::*)(const LoadPoint&, std::span<int>) const;
+    bool update_modes(double t, std::span<const double> x, ModeUpdate update);
     [[nodiscard]] std::span<const int> modes_of(std::size_t i) const {
         return {modes_.data() + first_mode_[i], first_mode_[i + 1] - first_mode_[i]};
     }

@@ -56,9 +56,6 @@ public:
     // to continue is reported and skipped.
     bool next(LogicalLine& out, Diagnostics& diags);
 
-    // Skips the body of a .control block up to and including its .endc line;
-    // false if the file ends first.
-    bool skip_control_block();
 
 private:
     enum class Kind : std::uint8_t { ignorable, continuation, card };

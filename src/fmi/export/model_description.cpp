@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "unit_definitions.hpp"
+
 namespace gravelsim::fmi {
 namespace {
 
@@ -26,34 +28,56 @@ std::string number(double v) { return fmt::format("{:.17g}", v); }
 struct VariableAttributes {
     std::string attributes;  // causality, variability, initial, description
     std::string start;       // empty where the variable has no start value
+    std::string unit;        // empty where none is declared
 };
+
+std::string description(const api::CoSimulationInterface::Label& label, const std::string& otherwise) {
+    return fmt::format("description=\"{}\"", escaped(label.description.empty() ? otherwise : label.description));
+}
+
+std::string unit(const api::CoSimulationInterface::Label& label) {
+    return declarable_unit(label.unit) ? label.unit : std::string();
+}
 
 VariableAttributes attributes_of(const api::FmuVariable& v, const api::CoSimulationInterface& interface) {
     switch (v.kind) {
-    case api::FmuVariableKind::parameter:
-        // Fixed: a changed stiffness is a new elaboration, which only the start allows.
-        return {"causality=\"parameter\" variability=\"fixed\" initial=\"exact\" description=\"top-level .param\"",
-                number(interface.parameters[v.index].value)};
-    case api::FmuVariableKind::calculated_parameter:
-        return {"causality=\"calculatedParameter\" variability=\"fixed\" initial=\"calculated\" "
-                "description=\"top-level .param defined by an expression\"",
-                {}};
-    case api::FmuVariableKind::input:
-        return {fmt::format("causality=\"input\" variability=\"continuous\" description=\"the value of independent "
-                            "source {}\"",
-                            escaped(v.name)),
-                number(interface.inputs[v.index].start)};
-    case api::FmuVariableKind::output:
-        return {"causality=\"output\" variability=\"continuous\" initial=\"calculated\" description=\".print tran "
-                "column\"",
-                {}};
+    case api::FmuVariableKind::parameter: {
+        // Tunable where a new value only moves values (the integration
+        // restarts from the state reached); fixed where it would change the
+        // network's structure, which only a new start allows.
+        const auto& p = interface.parameters[v.index];
+        return {fmt::format("causality=\"parameter\" variability=\"{}\" initial=\"exact\" {}",
+                            p.tunable ? "tunable" : "fixed", description(p.label, "top-level .param")),
+                number(p.value), unit(p.label)};
+    }
+    case api::FmuVariableKind::calculated_parameter: {
+        const auto& p = interface.parameters[v.index];
+        return {fmt::format("causality=\"calculatedParameter\" variability=\"fixed\" initial=\"calculated\" {}",
+                            description(p.label, "top-level .param defined by an expression")),
+                {}, unit(p.label)};
+    }
+    case api::FmuVariableKind::input: {
+        const auto& input = interface.inputs[v.index];
+        return {fmt::format("causality=\"input\" variability=\"continuous\" {}",
+                            description(input.label, "the value of independent source " + v.name)),
+                number(input.start), unit(input.label)};
+    }
+    case api::FmuVariableKind::output: {
+        const auto& output = interface.outputs[v.index];
+        return {fmt::format("causality=\"output\" variability=\"continuous\" initial=\"calculated\" {}",
+                            description(output.label, ".print tran column")),
+                {}, unit(output.label)};
+    }
     }
     return {};
 }
 
 std::string variable_xml(const api::FmuVariable& v, const api::CoSimulationInterface& interface) {
     const VariableAttributes a = attributes_of(v, interface);
-    const std::string real = a.start.empty() ? "<Real/>" : fmt::format("<Real start=\"{}\"/>", a.start);
+    std::string real = "<Real";
+    if (!a.start.empty()) real += fmt::format(" start=\"{}\"", a.start);
+    if (!a.unit.empty()) real += fmt::format(" unit=\"{}\"", escaped(a.unit));
+    real += "/>";
     return fmt::format("    <ScalarVariable name=\"{}\" valueReference=\"{}\" {}>\n      {}\n    </ScalarVariable>\n",
                        escaped(v.name), v.value_reference, a.attributes, real);
 }
@@ -61,8 +85,16 @@ std::string variable_xml(const api::FmuVariable& v, const api::CoSimulationInter
 std::string variable_fmi3_xml(const api::FmuVariable& v, const api::CoSimulationInterface& interface) {
     const VariableAttributes a = attributes_of(v, interface);
     const std::string start = a.start.empty() ? "" : fmt::format(" start=\"{}\"", a.start);
-    return fmt::format("    <Float64 name=\"{}\" valueReference=\"{}\" {}{}/>\n", escaped(v.name), v.value_reference,
-                       a.attributes, start);
+    const std::string declared = a.unit.empty() ? "" : fmt::format(" unit=\"{}\"", escaped(a.unit));
+    return fmt::format("    <Float64 name=\"{}\" valueReference=\"{}\" {}{}{}/>\n", escaped(v.name), v.value_reference,
+                       a.attributes, declared, start);
+}
+
+// Every unit a variable carries, each once, in the variables' order.
+std::string units_xml(const api::CoSimulationInterface& interface, const std::vector<api::FmuVariable>& variables,
+                      std::vector<std::string> used = {}) {
+    for (const auto& v : variables) used.push_back(attributes_of(v, interface).unit);
+    return unit_definitions_xml(used);
 }
 
 }  // namespace
@@ -78,13 +110,14 @@ std::string model_description_fmi3_xml(const ModelDescriptionInput& model, const
                        "providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\" "
                        "hasEventMode=\"false\"/>\n",
                        model.model_identifier);
+    xml += units_xml(interface, variables, {"s"});  // the independent variable's
     xml += "  <LogCategories>\n    <Category name=\"logStatusWarning\"/>\n    <Category name=\"logStatusError\"/>\n"
            "  </LogCategories>\n";
     xml += fmt::format("  <DefaultExperiment startTime=\"0\" stopTime=\"{}\" tolerance=\"{}\" stepSize=\"{}\"/>\n",
                        number(interface.tstop), number(interface.reltol), number(interface.tstep));
     xml += "  <ModelVariables>\n";
     xml += fmt::format("    <Float64 name=\"time\" valueReference=\"{}\" causality=\"independent\" "
-                       "variability=\"continuous\" description=\"simulation time\"/>\n",
+                       "variability=\"continuous\" description=\"simulation time\" unit=\"s\"/>\n",
                        variables.size());
     for (const auto& v : variables) xml += variable_fmi3_xml(v, interface);
     xml += "  </ModelVariables>\n  <ModelStructure>\n";
@@ -110,6 +143,7 @@ std::string model_description_xml(const ModelDescriptionInput& model, const api:
                        "canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"false\" "
                        "canSerializeFMUstate=\"false\" providesDirectionalDerivative=\"false\"/>\n",
                        model.model_identifier);
+    xml += units_xml(interface, variables);
     xml += "  <LogCategories>\n    <Category name=\"logStatusWarning\"/>\n    <Category name=\"logStatusError\"/>\n"
            "  </LogCategories>\n";
     xml += fmt::format("  <DefaultExperiment startTime=\"0\" stopTime=\"{}\" tolerance=\"{}\" stepSize=\"{}\"/>\n",

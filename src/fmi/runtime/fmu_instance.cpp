@@ -169,10 +169,16 @@ void FmuInstance::set_real(const std::uint32_t vr[], std::size_t n, const double
         if (!std::isfinite(values[k])) throw FmuError(fmt::format("'{}' set to {}, not a finite number", v.name, values[k]));
         switch (v.kind) {
         case api::FmuVariableKind::parameter:
-            if (phase_ == Phase::stepping)
-                throw FmuError(fmt::format("parameter '{}' is fixed: set it before initialization ends", v.name));
-            parameter_values_[v.index] = values[k];
-            run_.reset();  // a start solved for other values is stale
+            if (phase_ == Phase::stepping) {
+                if (!interface_.parameters[v.index].tunable)
+                    throw FmuError(fmt::format("parameter '{}' is fixed (another value would change the network's "
+                                               "structure): set it before initialization ends",
+                                               v.name));
+                set_tunable(v.index, values[k]);
+            } else {
+                parameter_values_[v.index] = values[k];
+                run_.reset();  // a start solved for other values is stale
+            }
             break;
         case api::FmuVariableKind::input:
             if (phase_ == Phase::stepping) {
@@ -187,6 +193,26 @@ void FmuInstance::set_real(const std::uint32_t vr[], std::size_t n, const double
             throw FmuError(fmt::format("'{}' is computed by the FMU and cannot be set", v.name));
         }
     }
+}
+
+// Between steps: the run resumes from the state reached with the new value.
+void FmuInstance::set_tunable(std::size_t index, double value) {
+    // Masters set their inputs' tables, tunable parameters among them, at
+    // every point: the same value again is no change and costs no restart.
+    if (run_->parameters()[index] == value) return;
+    try {
+        run_->set_parameter(index, value);
+    } catch (const std::invalid_argument& e) {
+        throw FmuError(e.what());
+    } catch (const api::NetlistError& e) {
+        throw FmuError(fmt::format("parameter '{}' = {:.17g} is refused by the netlist: {}",
+                                   interface_.parameters[index].name, value, e.what()));
+    } catch (const SimulationError& e) {
+        phase_ = Phase::failed;
+        throw FmuError(fmt::format("the run cannot go on with parameter '{}' = {:.17g}: {}",
+                                   interface_.parameters[index].name, value, e.what()));
+    }
+    parameter_values_[index] = value;
 }
 
 void FmuInstance::set_input_derivatives(const std::uint32_t vr[], std::size_t n, const std::int32_t order[],

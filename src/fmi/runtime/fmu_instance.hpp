@@ -59,6 +59,7 @@ private:
     const api::FmuVariable& variable(std::uint32_t vr) const;
     void require(bool allowed) const;
     void start();
+    void set_tunable(std::size_t index, double value);
 
     FmuLogger logger_;
     bool logging_;

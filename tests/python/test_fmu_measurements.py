@@ -1,0 +1,117 @@
+"""Running .meas tran statistics as FMU outputs: at the stop time each equals
+the CLI's BASE.meas.csv (a different code path: one run over the whole
+record), or the closed form; midway each equals the statistic over [0, t]
+computed here from the FMU's own output signal; those without a running
+value (AW, MAX_AT) are not outputs."""
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, run_cli
+
+pytest.importorskip("fmpy", reason="FMPy is not installed (tools/python-env installs it)")
+from fmpy import read_model_description, simulate_fmu  # noqa: E402
+from fmpy.validation import validate_fmu  # noqa: E402
+from fmu_support import export  # noqa: E402
+
+QUARTER = ROOT / "tests" / "netlists" / "fmu" / "quarter_car_meas.net"
+SINE = ROOT / "tests" / "netlists" / "fmu" / "sine_velocity.net"
+RUNNING = ["zs_rms", "zs_max", "defl_min", "defl_pp", "vs_avg", "vs_integ", "pb_integ", "tyre_rms"]
+COLUMNS = ["zs", "vs", "defl", "f_tyre", "pb"]
+
+
+def cli_measurements(cli, netlist, tmp_path):
+    out = tmp_path / (netlist.stem + ".csv")
+    run_cli(cli, "run", netlist, "-o", out)
+    lines = (tmp_path / (netlist.stem + ".meas.csv")).read_text().splitlines()[1:]
+    return {line.split(",")[0]: float(line.split(",")[1]) for line in lines}
+
+
+def simulated(fmu, outputs, step):
+    return simulate_fmu(str(fmu), step_size=step, output_interval=step, output=outputs)
+
+
+@pytest.fixture(scope="module")
+def quarter(cli, tmp_path_factory):
+    if not (cli.parent / "libgravelsim_fmi2.so").exists():
+        pytest.skip("the FMU runtime is not built")
+    tmp = tmp_path_factory.mktemp("meas")
+    fmu = export(cli, QUARTER, tmp / "q.fmu")
+    return {"fmu": fmu, "result": simulated(fmu, COLUMNS + RUNNING, 1e-3), "cli": cli_measurements(cli, QUARTER, tmp)}
+
+
+def test_running_statistics_are_outputs_and_the_others_are_not(quarter):
+    assert validate_fmu(str(quarter["fmu"])) == []
+    variables = {v.name: v for v in read_model_description(str(quarter["fmu"])).modelVariables}
+    for name in RUNNING:
+        assert variables[name].causality == "output", name
+    assert "azs_aw" not in variables and "zs_peak_at" not in variables
+    # The signal's unit; INTEG's is the integral's (m of a velocity, J of a power).
+    units = {"zs_rms": "m", "zs_max": "m", "defl_min": "m", "defl_pp": "m", "vs_avg": "m/s", "vs_integ": "m",
+             "pb_integ": "J", "tyre_rms": "N"}
+    assert {name: variables[name].unit for name in units} == units
+    assert variables["zs_rms"].description == "body height, RMS so far"
+
+
+def test_final_values_equal_the_cli_measurements(quarter):
+    result, expected = quarter["result"], quarter["cli"]
+    assert math.isclose(result["time"][-1], 1.5, abs_tol=1e-9)
+    for name in RUNNING:
+        got = result[name][-1]
+        assert abs(got - expected[name]) <= 1e-6 * abs(expected[name]), (name, got, expected[name])
+
+
+def trapezoid(t, y):
+    return float(np.sum(np.diff(t) * (y[1:] + y[:-1]) / 2))
+
+
+def quadrature_error(t, y):
+    """How far the trapezoid on this grid is from the integral: its
+    difference from the trapezoid on every other point (which errs four
+    times as much)."""
+    return abs(trapezoid(t, y) - trapezoid(t[::2], y[::2])) if len(t) % 2 == 1 else math.inf
+
+
+@pytest.mark.parametrize("t_mid", [0.25, 0.75, 1.2])
+def test_midway_values_are_the_statistics_so_far_of_the_fmus_own_signals(quarter, t_mid):
+    r = quarter["result"]
+    k = int(np.argmin(np.abs(r["time"] - t_mid)))
+    t = r["time"][: k + 1]
+    zs, vs, defl, tyre, pb = (r[c][: k + 1] for c in COLUMNS)
+    # MAX, MIN, PP are of the samples themselves; AVG is the trapezoidal mean.
+    assert r["zs_max"][k] == np.max(zs) and r["defl_min"][k] == np.min(defl) < 0
+    assert math.isclose(r["defl_pp"][k], np.max(defl) - np.min(defl), rel_tol=1e-12)
+    assert math.isclose(r["vs_avg"][k], trapezoid(t, vs) / t[-1], rel_tol=1e-9, abs_tol=1e-15)
+    # RMS and INTEG integrate by Simpson's rules: within the trapezoid's error.
+    assert abs(r["zs_rms"][k] ** 2 * t[-1] - trapezoid(t, zs**2)) <= quadrature_error(t, zs**2)
+    assert abs(r["vs_integ"][k] - trapezoid(t, vs)) <= quadrature_error(t, vs)
+    assert abs(r["pb_integ"][k] - trapezoid(t, pb)) <= quadrature_error(t, pb)
+    # The integral of the body's velocity is its height.
+    assert abs(r["vs_integ"][k] - zs[-1]) <= 1e-4 * np.max(np.abs(zs))
+    # tyre_rms's window is 0.5..1: nothing before it, frozen after it.
+    inside = (t >= 0.5 - 1e-12) & (t <= 1.0 + 1e-12)
+    if t[-1] < 0.5:
+        assert r["tyre_rms"][k] == 0.0
+    else:
+        tw, yw = t[inside], tyre[inside] ** 2
+        ms = r["tyre_rms"][k] ** 2 * (tw[-1] - tw[0])
+        assert abs(ms - trapezoid(tw, yw)) <= quadrature_error(tw, yw)
+
+
+def test_rms_of_a_sine_over_whole_periods_is_its_closed_form(cli, tmp_path):
+    if not (cli.parent / "libgravelsim_fmi2.so").exists():
+        pytest.skip("the FMU runtime is not built")
+    fmu = export(cli, SINE, tmp_path / "sine.fmu")
+    r = simulated(fmu, ["v", "v_rms", "v_avg", "v_max", "v_pp"], 0.25e-3)
+    assert abs(r["v_rms"][-1] - 1 / math.sqrt(2)) <= 1e-6 / math.sqrt(2)
+    assert abs(r["v_avg"][-1]) <= 1e-9
+    assert math.isclose(r["v_max"][-1], 1.0, rel_tol=1e-6) and math.isclose(r["v_pp"][-1], 2.0, rel_tol=1e-6)
+    # Midway, after 1.125 periods: the mean square of sin(2 pi f t) over
+    # [0, T] is 1/2 - sin(4 pi f T) / (8 pi f T), here below 1/2.
+    f, T = 2.0, 0.5625
+    k = int(np.argmin(np.abs(r["time"] - T)))
+    assert abs(r["time"][k] - T) < 1e-9
+    closed = 0.5 - math.sin(4 * math.pi * f * T) / (8 * math.pi * f * T)
+    assert abs(r["v_rms"][k] ** 2 - closed) <= 1e-6 * closed
