@@ -408,7 +408,9 @@ public:
         const auto sources = static_cast<Eigen::Index>(segments_.rows.size());
         const Eigen::MatrixXd x_sources = source_responses(modes_, segments_);
         Eigen::MatrixXd x_states(static_cast<Eigen::Index>(d.size()), sources);
-        for (std::size_t k = 0; k < d.size(); ++k) x_states.row(static_cast<Eigen::Index>(k)) = x_sources.row(d[k]);
+        // Without sources both are empty and hold no data: a row of one would offset a null pointer.
+        if (sources > 0)
+            for (std::size_t k = 0; k < d.size(); ++k) x_states.row(static_cast<Eigen::Index>(k)) = x_sources.row(d[k]);
         to_modes_ = modes_.inverse_modes() * x_states.cast<Complex>();
         value_map_ = reading(form, value_rows_);
         rate_map_ = reading(form, rate_rows_);

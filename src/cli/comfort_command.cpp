@@ -17,6 +17,7 @@
 #include "gravelsim/output/csv_writer.hpp"
 #include "gravelsim/util/suggest.hpp"
 #include "comfort_totals.hpp"
+#include "sampling_warning.hpp"
 
 namespace gravelsim {
 namespace {
@@ -85,13 +86,7 @@ std::string evaluate(const ComfortOptions& options, bool weighting_given, bool p
     const auto values = table.column(signal_index);
     const comfort::Evaluation e = comfort::evaluate(time, values, *weighting, signal, options.from);
     const comfort::Measures& m = e.measures;
-    if (e.sample_rate < comfort::recommended_sample_rate(*weighting) * (1.0 - comfort::uniform_step_tolerance))
-        std::fputs(("gravelsim comfort: warning: '" + signal + "' is sampled at " + show(e.sample_rate) +
-                    " Hz; below " + show(comfort::recommended_sample_rate(*weighting)) + " Hz the digital " +
-                    std::string(comfort::display_name(*weighting)) + " weighting deviates from the standard's by up to " +
-                    (*weighting == comfort::Weighting::wf ? "17" : "9") + " % near the top of its band\n")
-                       .c_str(),
-                   stderr);
+    warn_if_undersampled(signal, e.sample_rate, *weighting);
     if (std::isnan(m.mtvv))
         std::fputs(("gravelsim comfort: warning: the record is " + show(m.duration) +
                     " s long, shorter than the 1 s integration time of the running RMS: mtvv is nan\n")

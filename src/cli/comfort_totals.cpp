@@ -10,6 +10,7 @@
 #include "gravelsim/comfort/total_value.hpp"
 #include "gravelsim/output/csv_writer.hpp"
 #include "gravelsim/util/suggest.hpp"
+#include "sampling_warning.hpp"
 
 namespace gravelsim {
 namespace {
@@ -85,6 +86,8 @@ std::string comfort_axes_report(const comfort::SignalTable& table, std::size_t t
         const std::string p(comfort::name(point));
         for (std::size_t i = 0; i < e.axes.size(); ++i) {
             const comfort::AxisValue& a = e.axes[i];
+            // Evaluated, so sampled fast enough for its weighting: this only reads the rate.
+            warn_if_undersampled(signals[i].name, comfort::check_sampling(time, a.weighting, signals[i].name), a.weighting);
             out += p + "," + std::string(comfort::name(a.axis)) + "," + csv_field(signals[i].name) + "," +
                    std::string(comfort::name(a.weighting)) + "," + format_number(a.k) + "," + format_number(a.aw) +
                    "," + format_number(a.scaled()) + ",\n";
@@ -103,6 +106,9 @@ std::string comfort_seat_report(const comfort::SignalTable& table, std::size_t t
     const std::string& base_name = table.names()[base];
     const comfort::SeatEvaluation e = comfort::evaluate_seat(table.column(time_column), table.column(surface),
                                                              table.column(base), w, from, surface_name, base_name);
+    const double rate = comfort::check_sampling(table.column(time_column), w, surface_name);
+    warn_if_undersampled(surface_name, rate, w);
+    warn_if_undersampled(base_name, rate, w);
     if (!(e.base_aw > 0))
         throw std::runtime_error("--base '" + base_name + "': its weighted acceleration is 0, so SEAT has no value");
     return "surface,base,weighting,aw_surface,aw_base,seat\n" + csv_field(surface_name) + "," + csv_field(base_name) +

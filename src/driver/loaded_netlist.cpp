@@ -204,9 +204,9 @@ RunResult LoadedNetlist::run(const RunOptions& options) const {
         // A TEMP or PARAM point is the netlist elaborated again, as a run's --param elaborates it.
         const DcElaboration dc_at = [&](const DcPointSettings& point) {
             std::vector<Override> parameters = options.parameters;
-            for (const auto& [name, value] : point.parameters) {
-                std::erase_if(parameters, [&](const Override& o) { return iequals(o.name, name); });
-                parameters.push_back({name, fmt::format("{:.17g}", value)});
+            for (const auto& swept : point.parameters) {
+                std::erase_if(parameters, [&](const Override& o) { return iequals(o.name, swept.first); });
+                parameters.push_back({swept.first, fmt::format("{:.17g}", swept.second)});
             }
             return elaborate_with(*state_, parameters, {}, point.temperature).circuit;
         };

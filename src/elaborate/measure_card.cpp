@@ -5,7 +5,8 @@
 //   FIND        FIND signal AT=x | FIND signal WHEN cond [options]
 //   WHEN        WHEN cond [options]
 //   TRIG/TARG   TRIG signal VAL=v [options] | TRIG AT=x, then TARG signal VAL=v [options] | TARG AT=x
-// where cond is signal=value or signal=signal and options are RISE=n|FALL=n|
+// where a signal is a probe call, a {expression} or ngspice's par('expression'),
+// cond is signal=value or signal=signal and options are RISE=n|FALL=n|
 // CROSS=n (n a count or LAST), a bare LAST, TD=, FROM=, TO=.
 #include <cctype>
 #include <cmath>
@@ -125,9 +126,25 @@ void Elaborator::read_measure(const netlist::DotCard& card) {
 
     bool ok = true;
     std::size_t k = 2;
-    // A new channel for a signal item (a probe call or a {expression}); its index, or nullopt after an error.
+    // A new tran channel for a {expression} (or par('expression')); its index, or nullopt after an error.
+    auto add_expression_channel = [&](const netlist::Value& text, bool measured) -> std::optional<std::size_t> {
+        ProbePtr p = read_tran_expression(text);
+        if (!p) return std::nullopt;
+        if (measured) {
+            m.signal = std::move(p);
+            // The text compiled, so it parses again without a message.
+            if (expr::NodePtr tree = expr::parse(text.text, text.loc, diags_))
+                m.quantity = expression_quantity(*circuit_, *tree);
+            return 0;
+        }
+        m.more_signals.push_back(std::move(p));
+        return m.more_signals.size();
+    };
+    // A new channel for a probe call, or ngspice's par('expression'), which
+    // spells a {expression}; its index, or nullopt after an error.
     auto add_channel = [&](const std::string& function, SourceLoc name_loc, SourceLoc loc,
                            const std::vector<netlist::Value>& args, bool measured) -> std::optional<std::size_t> {
+        if (!ac && iequals(function, "par") && args.size() == 1) return add_expression_channel(args[0], measured);
         if (ac) {
             AcProbePtr p = read_ac_signal(function, name_loc, loc, args);
             if (!p) return std::nullopt;
@@ -156,24 +173,8 @@ void Elaborator::read_measure(const netlist::DotCard& card) {
             return std::nullopt;
         }
         const Item& item = items[k++];
-        // par('expression'), ngspice's spelling of a {expression}.
-        const bool par = !ac && item.kind == Item::Kind::call && iequals(item.name, "par") && item.args.size() == 1;
-        if (item.kind == Item::Kind::call && !par)
-            return add_channel(item.name, item.name_loc, item.loc, item.args, measured);
-        if (par || (!ac && item.kind == Item::Kind::value && item.value.braced)) {
-            const netlist::Value& text = par ? item.args[0] : item.value;
-            ProbePtr p = read_tran_expression(text);
-            if (!p) return std::nullopt;
-            if (measured) {
-                m.signal = std::move(p);
-                // The text compiled, so it parses again without a message.
-                if (expr::NodePtr tree = expr::parse(text.text, text.loc, diags_))
-                    m.quantity = expression_quantity(*circuit_, *tree);
-                return 0;
-            }
-            m.more_signals.push_back(std::move(p));
-            return m.more_signals.size();
-        }
+        if (item.kind == Item::Kind::call) return add_channel(item.name, item.name_loc, item.loc, item.args, measured);
+        if (!ac && item.kind == Item::Kind::value && item.value.braced) return add_expression_channel(item.value, measured);
         diags_.error(item.loc, ac ? "expected an AC probe such as vm(out), vdb(out) or vp(out)"
                                   : "expected a probe such as v(out) or a {expression}");
         return std::nullopt;

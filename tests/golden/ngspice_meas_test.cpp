@@ -107,6 +107,8 @@ C1 out 0 1u IC=0
 .meas tran ratio PARAM='scaled/gain'
 .meas tran never WHEN v(out)=2
 .meas tran follows PARAM='never*2'
+.meas tran half WHEN par('v(in)-v(out)')=0.5
+.meas tran at_half FIND v(out) WHEN par('gain*(v(in)-v(out))')=1.5
 .end
 )";
 
@@ -122,6 +124,11 @@ TEST(NgspiceMeasure, ParamFormulasAndParExpressionsAgree) {
     near("rise", 1e-4);
     near("scaled", 1e-4);
     near("ratio", 1e-4);
+    // par('expression') as the signal of a WHEN condition: v(out) = 1/2 at tau ln 2.
+    near("half", 1e-4);
+    near("at_half", 1e-4);
+    EXPECT_NEAR(ours.at("half"), 1e-3 * std::log(2.0), 1e-4 * 1e-3 * std::log(2.0));
+    EXPECT_NEAR(ours.at("at_half"), 0.5, 1e-4);
     // The 10-90 % rise of an RC is tau ln 9 exactly.
     EXPECT_NEAR(ours.at("rise"), 1e-3 * std::log(9.0), 1e-4 * 1e-3 * std::log(9.0));
     // A formula of a failed measurement fails, in both.

@@ -25,11 +25,11 @@ double rms(Weighting w, double amplitude, double f) { return magnitude(w, f) * a
 
 class ComfortAxesCliTest : public test::ScratchDirTest {
 protected:
-    // 40 s at 1 kHz: ax = 0.8 sin(2π t), az = 1.2 sin(2π 5 t), bx = 0.9 sin(2π 8 t).
-    fs::path write_axes() {
+    // 40 s at `rate` (1 kHz): ax = 0.8 sin(2π t), az = 1.2 sin(2π 5 t), bx = 0.9 sin(2π 8 t).
+    fs::path write_axes(long rate = 1000) {
         std::string text = "time,ax,az,bx\n";
-        for (long k = 0; k <= 40000; ++k) {
-            const double t = static_cast<double>(k) / 1000.0;
+        for (long k = 0; k <= 40 * rate; ++k) {
+            const double t = static_cast<double>(k) / static_cast<double>(rate);
             const double w = 2.0 * std::numbers::pi * t;
             text += format_number(t) + "," + format_number(0.8 * std::sin(w)) + "," +
                     format_number(1.2 * std::sin(5 * w)) + "," + format_number(0.9 * std::sin(8 * w)) + "\n";
@@ -86,6 +86,26 @@ TEST_F(ComfortAxesCliTest, SeatOfTheColumnOverItsBase_IsTheWeightedRatioInPercen
     const auto f = fields_of(lines[1]);
     const double pct = 100.0 * rms(Weighting::wk, 1.2, 5.0) / rms(Weighting::wk, 0.8, 1.0);
     EXPECT_NEAR(std::stod(f[5]), pct, 3e-3 * pct);
+}
+
+// 500 Hz is above Wd's, Wk's and Wc's minimum of 4 × 100 Hz, below the 10 × 100 Hz
+// their digital filters need to follow the standard near 100 Hz: each signal is
+// evaluated and warned about, in every mode, as one --column is.
+TEST_F(ComfortAxesCliTest, SlowButAcceptedRate_WarnsForEachAxisAndBothSeatSignals) {
+    const fs::path csv = write_axes(500);
+    const Outcome axes = run({"comfort", csv.string(), "--axis", "x=ax", "--axis", "z=az", "--axis", "back.x=bx"});
+    ASSERT_EQ(axes.exit_code, 0) << axes.err;
+    for (const char* name : {"ax", "az", "bx"})
+        EXPECT_NE(axes.err.find(std::string("warning: '") + name + "' is sampled at 500 Hz; below 1000 Hz"),
+                  std::string::npos)
+            << axes.err;
+    const Outcome seat = run({"comfort", csv.string(), "--column", "az", "--base", "ax"});
+    ASSERT_EQ(seat.exit_code, 0) << seat.err;
+    EXPECT_NE(seat.err.find("warning: 'az' is sampled at 500 Hz"), std::string::npos) << seat.err;
+    EXPECT_NE(seat.err.find("warning: 'ax' is sampled at 500 Hz"), std::string::npos) << seat.err;
+    const Outcome fast = run({"comfort", write_axes().string(), "--axis", "x=ax", "--axis", "z=az"});
+    ASSERT_EQ(fast.exit_code, 0) << fast.err;
+    EXPECT_EQ(fast.err, "");
 }
 
 TEST_F(ComfortAxesCliTest, BadAxisPointPurposeAndMixedOptions_AreExitTwo) {
