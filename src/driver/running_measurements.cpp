@@ -1,14 +1,35 @@
 #include "running_measurements.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include "gravelsim/comfort/iso2631.hpp"
 
 namespace gravelsim::api::detail {
+namespace {
+
+// 0 where the record has no value yet: a window not open, a single row, a
+// record too short or too sparse for a weighting filter (which throws
+// comfort::SignalError), an MTVV before its first second.
+double value_so_far(const Measurement& m, const std::vector<double>& times, const std::vector<std::vector<double>>& samples) {
+    try {
+        const MeasureOutcome o = evaluate_measurement(m, times, samples);
+        return o.failure.empty() && std::isfinite(o.value) ? o.value : 0.0;
+    } catch (const comfort::SignalError&) {
+        return 0.0;
+    }
+}
+
+}  // namespace
 
 bool runs_as_output(const Measurement& m) {
     using Kind = Measurement::Kind;
     if (m.analysis != Measurement::Analysis::tran || !m.signal) return false;
     switch (m.kind) {
         case Kind::max: case Kind::min: case Kind::pp: case Kind::avg: case Kind::rms: case Kind::integ:
+        // ISO 2631-1's filters are causal: filtering the record so far gives
+        // the value a run stopped here would report.
+        case Kind::aw: case Kind::vdv: case Kind::mtvv: case Kind::crest:
             return true;
         default:
             return false;
@@ -42,8 +63,7 @@ void RunningMeasurements::row(const std::vector<Measurement>& measurements, cons
         // The whole record each time, by the CLI's own evaluation: the value
         // at t is exactly the measurement of a run that stopped at t (the
         // same quadrature rules and window ends), at a cost linear in the rows.
-        const MeasureOutcome o = evaluate_measurement(m, times_, samples_[k]);
-        values_[k] = o.failure.empty() ? o.value : 0.0;
+        values_[k] = value_so_far(m, times_, samples_[k]);
     }
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // The .meas tran statistics an FMU reports as outputs while it runs: each
-// MAX, MIN, PP, AVG, RMS and INTEG over the rows handed over so far (within
-// its FROM=/TO= window), so at the stop time each equals what `gravelsim
-// run` writes to BASE.meas.csv for the same rows.
+// MAX, MIN, PP, AVG, RMS, INTEG and ISO 2631-1's AW, VDV, MTVV, CREST over
+// the rows handed over so far (within its FROM=/TO= window), so at the stop
+// time each equals what `gravelsim run` writes to BASE.meas.csv for the
+// same rows.
 #include <span>
 #include <string>
 #include <vector>
@@ -13,7 +14,7 @@ namespace gravelsim::api::detail {
 
 // Whether a measurement has a running value: a statistic of one signal
 // over [0, t]. FIND, WHEN, TRIG/TARG (events that may lie ahead), MIN_AT
-// and MAX_AT, the ISO 2631 measures and PARAM= do not (docs/fmi.md).
+// and MAX_AT, the total values VTV and SEAT, and PARAM= do not (docs/fmi.md).
 bool runs_as_output(const Measurement& m);
 
 // The measurements that run as outputs, by their index in Circuit::measurements.

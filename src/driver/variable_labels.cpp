@@ -65,8 +65,12 @@ Label output_label(const Circuit& circuit, const SourceManager& sources, const O
 Label measurement_label(const Circuit& circuit, const SourceManager& sources, const Measurement& measurement) {
     std::string description = comment_at(sources, measurement.loc);
     if (description.empty()) description = ".meas tran " + measurement.name + ": its running value over the run so far";
-    const Quantity measured =
-        measurement.kind == Measurement::Kind::integ ? integral_of(measurement.quantity) : measurement.quantity;
+    using Kind = Measurement::Kind;
+    // VDV's m/s^1.75 is no unit an FMU declares; a crest factor is a ratio.
+    const Quantity measured = measurement.kind == Kind::integ   ? integral_of(measurement.quantity)
+                              : measurement.kind == Kind::vdv   ? Quantity::unknown
+                              : measurement.kind == Kind::crest ? Quantity::ratio
+                                                                : measurement.quantity;
     return {.unit = std::string(unit_of(measured, circuit.notes.mechanical)), .description = std::move(description)};
 }
 

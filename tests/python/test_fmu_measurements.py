@@ -1,8 +1,9 @@
 """Running .meas tran statistics as FMU outputs: at the stop time each equals
 the CLI's BASE.meas.csv (a different code path: one run over the whole
 record), or the closed form; midway each equals the statistic over [0, t]
-computed here from the FMU's own output signal; those without a running
-value (AW, MAX_AT) are not outputs."""
+computed here from the FMU's own output signal, and ISO 2631-1's AW and VDV
+of a sine the closed forms of ISO 2631-1's analog Wk; those without a
+running value (MAX_AT) are not outputs."""
 
 import math
 
@@ -18,7 +19,8 @@ from fmu_support import export  # noqa: E402
 
 QUARTER = ROOT / "tests" / "netlists" / "fmu" / "quarter_car_meas.net"
 SINE = ROOT / "tests" / "netlists" / "fmu" / "sine_velocity.net"
-RUNNING = ["zs_rms", "zs_max", "defl_min", "defl_pp", "vs_avg", "vs_integ", "pb_integ", "tyre_rms"]
+SINE_ACCELERATION = ROOT / "tests" / "netlists" / "fmu" / "sine_acceleration.net"
+RUNNING = ["zs_rms", "zs_max", "defl_min", "defl_pp", "vs_avg", "vs_integ", "pb_integ", "tyre_rms", "azs_aw"]
 COLUMNS = ["zs", "vs", "defl", "f_tyre", "pb"]
 
 
@@ -47,10 +49,10 @@ def test_running_statistics_are_outputs_and_the_others_are_not(quarter):
     variables = {v.name: v for v in read_model_description(str(quarter["fmu"])).modelVariables}
     for name in RUNNING:
         assert variables[name].causality == "output", name
-    assert "azs_aw" not in variables and "zs_peak_at" not in variables
+    assert "zs_peak_at" not in variables
     # The signal's unit; INTEG's is the integral's (m of a velocity, J of a power).
     units = {"zs_rms": "m", "zs_max": "m", "defl_min": "m", "defl_pp": "m", "vs_avg": "m/s", "vs_integ": "m",
-             "pb_integ": "J", "tyre_rms": "N"}
+             "pb_integ": "J", "tyre_rms": "N", "azs_aw": "m/s2"}
     assert {name: variables[name].unit for name in units} == units
     assert variables["zs_rms"].description == "body height, RMS so far"
 
@@ -115,3 +117,43 @@ def test_rms_of_a_sine_over_whole_periods_is_its_closed_form(cli, tmp_path):
     assert abs(r["time"][k] - T) < 1e-9
     closed = 0.5 - math.sin(4 * math.pi * f * T) / (8 * math.pi * f * T)
     assert abs(r["v_rms"][k] ** 2 - closed) <= 1e-6 * closed
+
+
+def wk_magnitude(f):
+    """|Wk(j 2 pi f)| of ISO 2631-1's analog filters (Annex A): band limits
+    at 0.4 and 100 Hz, the acceleration-velocity transition at 12.5 Hz, the
+    upward step between 2.37 and 3.35 Hz."""
+    s, w = 2j * math.pi * f, lambda fi: 2 * math.pi * fi
+    q = 1 / math.sqrt(2)
+    high = s**2 / (s**2 + w(0.4) * s / q + w(0.4) ** 2)
+    low = w(100) ** 2 / (s**2 + w(100) * s / q + w(100) ** 2)
+    transition = (1 + s / w(12.5)) / (1 + s / (0.63 * w(12.5)) + (s / w(12.5)) ** 2)
+    step = (w(2.37) / w(3.35)) ** 2 * (1 + s / (0.91 * w(2.37)) + (s / w(2.37)) ** 2) / (
+        1 + s / (0.91 * w(3.35)) + (s / w(3.35)) ** 2)
+    return abs(high * low * transition * step)
+
+
+def test_weighted_measures_of_a_sine_run_as_the_closed_forms(cli, tmp_path):
+    if not (cli.parent / "libgravelsim_fmi2.so").exists():
+        pytest.skip("the FMU runtime is not built")
+    fmu = export(cli, SINE_ACCELERATION, tmp_path / "acc.fmu")
+    variables = {v.name: v for v in read_model_description(str(fmu)).modelVariables}
+    assert variables["a_aw"].unit == "m/s2" and variables["a_vdv"].unit is None
+    names = ["a", "a_aw", "a_vdv", "a_mtvv", "a_crest"]
+    r = simulated(fmu, names, 1e-3)
+    expected = cli_measurements(cli, SINE_ACCELERATION, tmp_path)
+    for name in names[1:]:
+        assert math.isclose(r[name][-1], expected[name], rel_tol=1e-9), (name, r[name][-1], expected[name])
+    w = wk_magnitude(5.0)
+    # Before FROM=4 the window is empty; after it, whole periods of the filtered sine.
+    early = int(np.argmin(np.abs(r["time"] - 3.0)))
+    assert r["a_aw"][early] == 0.0 and r["a_vdv"][early] == 0.0
+    for t in (6.0, 8.0):
+        k = int(np.argmin(np.abs(r["time"] - t)))
+        assert abs(r["time"][k] - t) < 1e-9
+        assert abs(r["a_aw"][k] - w / math.sqrt(2)) <= 1e-3 * w, (t, r["a_aw"][k], w / math.sqrt(2))
+        vdv = w * (3 / 8 * (t - 4)) ** 0.25
+        assert abs(r["a_vdv"][k] - vdv) <= 1e-3 * vdv, (t, r["a_vdv"][k], vdv)
+    # A sine's crest factor is sqrt(2); the running RMS over 1 s of it is its RMS.
+    assert abs(r["a_crest"][-1] - math.sqrt(2)) <= 2e-3
+    assert abs(r["a_mtvv"][-1] - w / math.sqrt(2)) <= 2e-2 * w
