@@ -3,20 +3,29 @@
 #include <algorithm>
 #include <cmath>
 
-#include "gravelsim/comfort/iso2631.hpp"
+#include "gravelsim/comfort/running_measures.hpp"
 
 namespace gravelsim::api::detail {
 namespace {
 
-// 0 where the record has no value yet: a window not open, a single row, a
-// record too short or too sparse for a weighting filter (which throws
-// comfort::SignalError), an MTVV before its first second.
-double value_so_far(const Measurement& m, const std::vector<double>& times, const std::vector<std::vector<double>>& samples) {
-    try {
-        const MeasureOutcome o = evaluate_measurement(m, times, samples);
-        return o.failure.empty() && std::isfinite(o.value) ? o.value : 0.0;
-    } catch (const comfort::SignalError&) {
-        return 0.0;
+using Kind = Measurement::Kind;
+
+bool weighted(const Measurement& m) {
+    return m.kind == Kind::aw || m.kind == Kind::vdv || m.kind == Kind::mtvv || m.kind == Kind::crest;
+}
+
+// 0 where a measure has no value yet (a window not open, a single row, an
+// MTVV before its first second, a record the weighting refuses).
+double or_zero(std::optional<double> value) { return value && std::isfinite(*value) ? *value : 0.0; }
+
+std::optional<double> weighted_value(const Measurement& m, const comfort::RunningMeasures& running) {
+    const auto measures = running.value();
+    if (!measures) return std::nullopt;
+    switch (m.kind) {
+        case Kind::aw: return measures->aw;
+        case Kind::vdv: return measures->vdv;
+        case Kind::mtvv: return measures->mtvv;
+        default: return measures->crest;
     }
 }
 
@@ -46,7 +55,13 @@ std::vector<std::size_t> running_measurement_indices(const std::vector<Measureme
 RunningMeasurements::RunningMeasurements(const std::vector<Measurement>& measurements)
     : indices_(running_measurement_indices(measurements)),
       samples_(indices_.size(), std::vector<std::vector<double>>(1)),
-      values_(indices_.size(), 0.0) {}
+      values_(indices_.size(), 0.0) {
+    for (std::size_t k = 0; k < indices_.size(); ++k) {
+        const Measurement& m = measurements[indices_[k]];
+        weighted_.push_back(weighted(m) ? std::make_optional<comfort::RunningMeasures>(m.weighting, m.from)
+                                        : std::nullopt);
+    }
+}
 
 void RunningMeasurements::row(const std::vector<Measurement>& measurements, const SolutionView& s,
                               const SourceContext& ctx) {
@@ -56,14 +71,25 @@ void RunningMeasurements::row(const std::vector<Measurement>& measurements, cons
     else times_.push_back(s.t);
     for (std::size_t k = 0; k < indices_.size(); ++k) {
         const Measurement& m = measurements[indices_[k]];
-        std::vector<double>& y = samples_[k][0];
         const double value = m.signal->value(s, ctx);
+        if (auto& running = weighted_[k]) {
+            // The weighted measures run on: the filters' state and sums
+            // (evaluate_measurement would filter the whole record again, at a
+            // cost growing with it). Past TO= the record ends, as there.
+            if (m.to && s.t > *m.to) continue;
+            if (again) running->replace_last(s.t, value);
+            else running->add(s.t, value);
+            values_[k] = or_zero(weighted_value(m, *running));
+            continue;
+        }
+        std::vector<double>& y = samples_[k][0];
         if (again) y.back() = value;
         else y.push_back(value);
         // The whole record each time, by the CLI's own evaluation: the value
         // at t is exactly the measurement of a run that stopped at t (the
         // same quadrature rules and window ends), at a cost linear in the rows.
-        values_[k] = value_so_far(m, times_, samples_[k]);
+        const MeasureOutcome o = evaluate_measurement(m, times_, samples_[k]);
+        values_[k] = or_zero(o.failure.empty() ? std::optional<double>(o.value) : std::nullopt);
     }
 }
 

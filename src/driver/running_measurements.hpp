@@ -4,11 +4,13 @@
 // the rows handed over so far (within its FROM=/TO= window), so at the stop
 // time each equals what `gravelsim run` writes to BASE.meas.csv for the
 // same rows.
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "gravelsim/circuit/measurement.hpp"
+#include "gravelsim/comfort/running_measures.hpp"
 
 namespace gravelsim::api::detail {
 
@@ -38,7 +40,8 @@ public:
 private:
     std::vector<std::size_t> indices_;
     std::vector<double> times_;
-    std::vector<std::vector<std::vector<double>>> samples_;  // [running][channel 0][row]
+    std::vector<std::vector<std::vector<double>>> samples_;  // [running][channel 0][row]; empty for weighted ones
+    std::vector<std::optional<comfort::RunningMeasures>> weighted_;  // [running]: AW, VDV, MTVV, CREST
     std::vector<double> values_;
 };
 
