@@ -1,6 +1,6 @@
 #pragma once
 // The .meas tran statistics an FMU reports as outputs while it runs: each
-// MAX, MIN, PP, AVG, RMS, INTEG and ISO 2631-1's AW, VDV, MTVV, CREST over
+// MAX, MIN, PP, AVG, RMS, INTEG and ISO 2631-1's AW, VDV, MTVV, CREST, VTV, SEAT over
 // the rows handed over so far (within its FROM=/TO= window), so at the stop
 // time each equals what `gravelsim run` writes to BASE.meas.csv for the
 // same rows.
@@ -11,12 +11,13 @@
 
 #include "gravelsim/circuit/measurement.hpp"
 #include "gravelsim/comfort/running_measures.hpp"
+#include "gravelsim/comfort/total_value.hpp"
 
 namespace gravelsim::api::detail {
 
 // Whether a measurement has a running value: a statistic of one signal
 // over [0, t]. FIND, WHEN, TRIG/TARG (events that may lie ahead), MIN_AT
-// and MAX_AT, the total values VTV and SEAT, and PARAM= do not (docs/fmi.md).
+// and MAX_AT, and PARAM= do not (docs/fmi.md).
 bool runs_as_output(const Measurement& m);
 
 // The measurements that run as outputs, by their index in Circuit::measurements.
@@ -41,7 +42,15 @@ private:
     std::vector<std::size_t> indices_;
     std::vector<double> times_;
     std::vector<std::vector<std::vector<double>>> samples_;  // [running][channel 0][row]; empty for weighted ones
-    std::vector<std::optional<comfort::RunningMeasures>> weighted_;  // [running]: AW, VDV, MTVV, CREST
+    // ISO 2631-1's measures: one running evaluation per channel (VTV's axes
+    // with their k, SEAT's surface and base).
+    struct Weighted {
+        explicit Weighted(const Measurement& m);
+        [[nodiscard]] std::optional<double> value(const Measurement& m) const;
+        std::vector<comfort::RunningMeasures> channels;
+        std::vector<double> k;  // VTV's multiplying factors
+    };
+    std::vector<std::optional<Weighted>> weighted_;  // [running]
     std::vector<double> values_;
 };
 

@@ -66,11 +66,14 @@ Label measurement_label(const Circuit& circuit, const SourceManager& sources, co
     std::string description = comment_at(sources, measurement.loc);
     if (description.empty()) description = ".meas tran " + measurement.name + ": its running value over the run so far";
     using Kind = Measurement::Kind;
-    // VDV's m/s^1.75 is no unit an FMU declares; a crest factor is a ratio.
-    const Quantity measured = measurement.kind == Kind::integ   ? integral_of(measurement.quantity)
-                              : measurement.kind == Kind::vdv   ? Quantity::unknown
-                              : measurement.kind == Kind::crest ? Quantity::ratio
-                                                                : measurement.quantity;
+    // VDV's m/s^1.75 and SEAT's % are no units an FMU declares; a crest
+    // factor is a ratio; a total value is m/s2 whatever its axes (the
+    // standard's k of a rotation is in m/rad).
+    const Quantity measured = measurement.kind == Kind::integ                                  ? integral_of(measurement.quantity)
+                              : measurement.kind == Kind::vdv || measurement.kind == Kind::seat ? Quantity::unknown
+                              : measurement.kind == Kind::crest                                ? Quantity::ratio
+                              : measurement.kind == Kind::vtv                                  ? Quantity::acceleration
+                                                                                               : measurement.quantity;
     return {.unit = std::string(unit_of(measured, circuit.notes.mechanical)), .description = std::move(description)};
 }
 

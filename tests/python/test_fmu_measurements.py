@@ -119,18 +119,29 @@ def test_rms_of_a_sine_over_whole_periods_is_its_closed_form(cli, tmp_path):
     assert abs(r["v_rms"][k] ** 2 - closed) <= 1e-6 * closed
 
 
-def wk_magnitude(f):
-    """|Wk(j 2 pi f)| of ISO 2631-1's analog filters (Annex A): band limits
-    at 0.4 and 100 Hz, the acceleration-velocity transition at 12.5 Hz, the
-    upward step between 2.37 and 3.35 Hz."""
+def weighting_magnitude(f, f3, f4, q4, step=None):
+    """|W(j 2 pi f)| of ISO 2631-1's analog filters (Annex A): band limits
+    at 0.4 and 100 Hz, the acceleration-velocity transition (f3, f4, Q4),
+    and the upward step (f5, Q5, f6, Q6) where one is given."""
     s, w = 2j * math.pi * f, lambda fi: 2 * math.pi * fi
     q = 1 / math.sqrt(2)
     high = s**2 / (s**2 + w(0.4) * s / q + w(0.4) ** 2)
     low = w(100) ** 2 / (s**2 + w(100) * s / q + w(100) ** 2)
-    transition = (1 + s / w(12.5)) / (1 + s / (0.63 * w(12.5)) + (s / w(12.5)) ** 2)
-    step = (w(2.37) / w(3.35)) ** 2 * (1 + s / (0.91 * w(2.37)) + (s / w(2.37)) ** 2) / (
-        1 + s / (0.91 * w(3.35)) + (s / w(3.35)) ** 2)
-    return abs(high * low * transition * step)
+    transition = (1 + s / w(f3)) / (1 + s / (q4 * w(f4)) + (s / w(f4)) ** 2)
+    upward = 1
+    if step:
+        f5, q5, f6, q6 = step
+        upward = (w(f5) / w(f6)) ** 2 * (1 + s / (q5 * w(f5)) + (s / w(f5)) ** 2) / (
+            1 + s / (q6 * w(f6)) + (s / w(f6)) ** 2)
+    return abs(high * low * transition * upward)
+
+
+def wk_magnitude(f):
+    return weighting_magnitude(f, 12.5, 12.5, 0.63, (2.37, 0.91, 3.35, 0.91))
+
+
+def wd_magnitude(f):
+    return weighting_magnitude(f, 2.0, 2.0, 0.63)
 
 
 def test_weighted_measures_of_a_sine_run_as_the_closed_forms(cli, tmp_path):
@@ -139,7 +150,8 @@ def test_weighted_measures_of_a_sine_run_as_the_closed_forms(cli, tmp_path):
     fmu = export(cli, SINE_ACCELERATION, tmp_path / "acc.fmu")
     variables = {v.name: v for v in read_model_description(str(fmu)).modelVariables}
     assert variables["a_aw"].unit == "m/s2" and variables["a_vdv"].unit is None
-    names = ["a", "a_aw", "a_vdv", "a_mtvv", "a_crest"]
+    assert variables["a_vtv"].unit == "m/s2" and variables["a_seat"].unit is None
+    names = ["a", "a_aw", "a_vdv", "a_mtvv", "a_crest", "a_vtv", "a_seat"]
     r = simulated(fmu, names, 1e-3)
     expected = cli_measurements(cli, SINE_ACCELERATION, tmp_path)
     for name in names[1:]:
@@ -147,13 +159,17 @@ def test_weighted_measures_of_a_sine_run_as_the_closed_forms(cli, tmp_path):
     w = wk_magnitude(5.0)
     # Before FROM=4 the window is empty; after it, whole periods of the filtered sine.
     early = int(np.argmin(np.abs(r["time"] - 3.0)))
-    assert r["a_aw"][early] == 0.0 and r["a_vdv"][early] == 0.0
+    assert r["a_aw"][early] == 0.0 and r["a_vdv"][early] == 0.0 and r["a_vtv"][early] == r["a_seat"][early] == 0.0
     for t in (6.0, 8.0):
         k = int(np.argmin(np.abs(r["time"] - t)))
         assert abs(r["time"][k] - t) < 1e-9
         assert abs(r["a_aw"][k] - w / math.sqrt(2)) <= 1e-3 * w, (t, r["a_aw"][k], w / math.sqrt(2))
         vdv = w * (3 / 8 * (t - 4)) ** 0.25
         assert abs(r["a_vdv"][k] - vdv) <= 1e-3 * vdv, (t, r["a_vdv"][k], vdv)
+        vtv = math.hypot(w, 0.5 * wd_magnitude(2.0)) / math.sqrt(2)
+        assert abs(r["a_vtv"][k] - vtv) <= 1e-3 * vtv, (t, r["a_vtv"][k], vtv)
+        seat = 100 * w / (0.5 * wk_magnitude(2.0))
+        assert abs(r["a_seat"][k] - seat) <= 1e-3 * seat, (t, r["a_seat"][k], seat)
     # A sine's crest factor is sqrt(2); the running RMS over 1 s of it is its RMS.
     assert abs(r["a_crest"][-1] - math.sqrt(2)) <= 2e-3
     assert abs(r["a_mtvv"][-1] - w / math.sqrt(2)) <= 2e-2 * w
