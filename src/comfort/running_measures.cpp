@@ -1,6 +1,7 @@
 #include "gravelsim/comfort/running_measures.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -64,7 +65,9 @@ void RunningMeasures::add(double t, double a) {
     }
     const double step = t - s.last_t;
     s.last_t = t;
-    std::vector<double> pending;
+    // The samples to filter now: the first one waits for the rate the second gives.
+    std::array<double, 2> pending{a, 0.0};
+    std::size_t count_now = 1;
     if (s.samples == 2) {
         s.rate = 1.0 / step;
         if (s.rate < minimum_sample_rate(weighting_) * (1.0 - uniform_step_tolerance)) {
@@ -75,14 +78,14 @@ void RunningMeasures::add(double t, double a) {
         s.s1.assign(sections_.size(), 0.0);
         s.s2.assign(sections_.size(), 0.0);
         pending = {s.first_a, a};
+        count_now = 2;
     } else {
         if (std::abs(step - 1.0 / s.rate) > uniform_step_tolerance / s.rate) {
             s.refused = true;
             return;
         }
-        pending = {a};
     }
-    for (std::size_t k = 0; k < pending.size(); ++k) {
+    for (std::size_t k = 0; k < count_now; ++k) {
         double v = pending[k];
         for (std::size_t j = 0; j < sections_.size(); ++j) {
             const Biquad& q = sections_[j];
@@ -91,7 +94,7 @@ void RunningMeasures::add(double t, double a) {
             s.s2[j] = q.b2 * v - q.a2 * out;
             v = out;
         }
-        const double sample_t = pending.size() == 2 && k == 0 ? s.first_t : t;
+        const double sample_t = count_now == 2 && k == 0 ? s.first_t : t;
         // A time written with fewer digits than the grid's still selects its sample, as in evaluate().
         if (!from_ || sample_t >= *from_ - uniform_step_tolerance / s.rate) count(s, v);
     }
