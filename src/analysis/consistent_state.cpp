@@ -397,6 +397,13 @@ void ConsistentState::correct(std::span<const double> rhs, std::span<double> val
         for (const auto& [j, vj] : v_[q]) values[static_cast<std::size_t>(j)] += vj * c[static_cast<Eigen::Index>(q)];
 }
 
+std::vector<bool> ConsistentState::projected_unknowns() const {
+    std::vector<bool> moved(form_.size(), false);
+    for (const auto& column : v_)
+        for (const auto& [j, vj] : column) moved[static_cast<std::size_t>(j)] = true;
+    return moved;
+}
+
 std::vector<std::vector<std::pair<int, double>>> ConsistentState::influence(std::size_t max_entries) const {
     const std::size_t n = form_.size();
     const std::size_t k = w_.size();

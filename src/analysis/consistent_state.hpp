@@ -80,6 +80,8 @@ public:
     // Pi_ij != 0 and |Pi_ij|; empty if there is nothing to project or Pi
     // would have more than max_entries entries.
     [[nodiscard]] std::vector<std::vector<std::pair<int, double>>> influence(std::size_t max_entries) const;
+    // The unknowns a projection may change (true): the algebraic ones it solves for.
+    [[nodiscard]] std::vector<bool> projected_unknowns() const;
     // Nothing to project: every unknown has a derivative, C is regular.
     [[nodiscard]] bool trivial() const { return w_.empty(); }
     // False where Newton does not converge (a nonlinear network only, whose

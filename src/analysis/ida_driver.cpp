@@ -96,6 +96,7 @@ struct CallbackState {
     std::vector<sunindextype> sparse_rows{};
     std::vector<double> values{};  // the Jacobian on the pattern (dense solver)
     std::vector<double> root_z{};  // a projected state, for the root functions
+    bool roots_read_projected = true;  // else the roots read IDAS's state as it is
     // Where the last residual was evaluated (IDAS's own vector): the current
     // Newton iterate when the corrector limits its update.
     const double* last_y = nullptr;
@@ -191,7 +192,8 @@ int root_callback(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype* g, void* 
         state->root_z.assign(N_VGetArrayPointer(y), N_VGetArrayPointer(y) + n);
         // Where the projection fails (a trial state far off the network), the
         // interpolant itself is the best estimate there is.
-        if (!state->problem.project(t, state->history, state->root_z, {N_VGetArrayPointer(yp), n}))
+        if (state->roots_read_projected &&
+            !state->problem.project(t, state->history, state->root_z, {N_VGetArrayPointer(yp), n}))
             state->root_z.assign(N_VGetArrayPointer(y), N_VGetArrayPointer(y) + n);
         state->problem.roots(t, state->root_z, {g, state->problem.root_count()});
     });
@@ -299,6 +301,7 @@ public:
           q_(std::max<std::size_t>(quadratures_, 1), ctx_), q_out_(std::max<std::size_t>(quadratures_, 1), ctx_),
           ida_(ctx_), original_(form_),
           state_{.problem = problem, .history = &history_, .circuit = sys.circuit(), .original = original_} {
+        state_.roots_read_projected = problem.roots_read_projected();
         for (const auto& e : sys.circuit().elements()) {
             if (auto d = e->delay_spec()) history_.add_channel(*e, *d->sense, d->delay);
         }

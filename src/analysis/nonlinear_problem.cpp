@@ -124,6 +124,17 @@ std::vector<int> NonlinearProblem::restart(double t, const DelayedSignals* histo
     return jumped;
 }
 
+bool NonlinearProblem::roots_read_projected() const {
+    // A transformed form's unknowns are combinations of the MNA ones.
+    if (form_.transformed()) return true;
+    const auto reads = dae_.root_reads();
+    if (!reads) return true;
+    const std::vector<bool> moved = consistent_.projected_unknowns();
+    return std::any_of(reads->begin(), reads->end(), [&](Unknown u) {
+        return u != ground && moved.at(static_cast<std::size_t>(u));
+    });
+}
+
 void NonlinearProblem::roots(double t, std::span<const double> z, std::span<double> g) {
     dae_.roots(t, view_.values(z), g);
 }

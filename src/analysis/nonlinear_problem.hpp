@@ -45,6 +45,7 @@ public:
 
     [[nodiscard]] std::size_t root_count() const override { return dae_.root_count(); }
     void roots(double t, std::span<const double> z, std::span<double> g) override;
+    [[nodiscard]] bool roots_read_projected() const override;
     bool cross_roots(std::span<const int> found, double t, std::span<const double> z) override;
     bool slide(std::size_t k, double t, std::span<const double> z) override;
     [[nodiscard]] std::string root_owner_name(std::size_t k) const override { return dae_.root_owner(k).name(); }

@@ -101,6 +101,10 @@ public:
     // modes and returns whether the run must restart.
     [[nodiscard]] virtual std::size_t root_count() const { return 0; }
     virtual void roots(double /*t*/, std::span<const double> /*z*/, std::span<double> /*g*/) {}
+    // Whether the root functions may read an unknown that project() moves:
+    // only then are they evaluated at a projected state, which otherwise
+    // gives the integrator's own values of what they read.
+    [[nodiscard]] virtual bool roots_read_projected() const { return true; }
     // The crossing is at (t, z).
     virtual bool cross_roots(std::span<const int> /*found*/, double /*t*/, std::span<const double> /*z*/) {
         return false;

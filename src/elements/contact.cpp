@@ -160,6 +160,13 @@ private:
         g[2] = fc + law_.b * rate;
     }
 
+    // Without damping the one root is delta itself; with it, the clip's
+    // roots read the terminals' velocities too.
+    std::optional<std::vector<Unknown>> root_reads() const override {
+        if (law_.b <= 0.0) return std::vector<Unknown>{delta_};
+        return std::vector<Unknown>{delta_, reacting_, pushed_};
+    }
+
     void initial_guess(std::span<double> x) const override {
         if (!gap_) x[static_cast<std::size_t>(delta_)] = compression_guess;
     }

@@ -341,6 +341,17 @@ bool NonlinearDae::cross_roots(std::span<const int> found, double t, std::span<c
     return changed;
 }
 
+std::optional<std::vector<Unknown>> NonlinearDae::root_reads() const {
+    std::vector<Unknown> all;
+    for (const NonlinearLoad* load : loads_) {
+        if (load->root_count() == 0) continue;
+        auto reads = load->root_reads();
+        if (!reads) return std::nullopt;
+        all.insert(all.end(), reads->begin(), reads->end());
+    }
+    return all;
+}
+
 bool NonlinearDae::settle_modes(double t, std::span<const double> x) {
     return update_modes(t, x, &NonlinearLoad::settle_modes);
 }

@@ -1,5 +1,6 @@
 #pragma once
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -120,6 +121,10 @@ public:
     virtual void initial_modes(std::span<int> /*modes*/) const {}
     [[nodiscard]] virtual std::size_t root_count() const { return 0; }
     virtual void roots(const LoadPoint& /*at*/, std::span<double> /*g*/) const {}
+    // The unknowns the root functions read, where the element can say so
+    // (nullopt: any, so they are read at a projected state): roots of
+    // states alone need no projection of the algebraic unknowns first.
+    [[nodiscard]] virtual std::optional<std::vector<Unknown>> root_reads() const { return std::nullopt; }
     // Root `root` crossed in `direction` (+1 rising, -1 falling): the new modes.
     virtual void cross_root(std::size_t /*root*/, int /*direction*/, std::span<int> /*modes*/) const {}
     // The same, for an element whose new modes depend on the state at the

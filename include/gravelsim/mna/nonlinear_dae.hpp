@@ -65,6 +65,9 @@ public:
     // State events: the elements' modes, their root functions and how a
     // crossing changes the modes.
     [[nodiscard]] std::size_t root_count() const { return first_root_.back(); }
+    // Every unknown a root function reads, or nullopt where an element with
+    // roots cannot say (NonlinearLoad::root_reads).
+    [[nodiscard]] std::optional<std::vector<Unknown>> root_reads() const;
     void roots(double t, std::span<const double> x, std::span<double> g) const;
     // After IDAS reports roots (`found[k]` = +1 rising, -1 falling, 0 none): true if a mode changed
     // or a load without modes crossed a kink of its equations (either way the run restarts).
