@@ -67,16 +67,14 @@ std::optional<double> RunningMeasurements::Weighted::value(const Measurement& m)
 }
 
 bool runs_as_output(const Measurement& m) {
-    using Kind = Measurement::Kind;
     if (m.analysis != Measurement::Analysis::tran || !m.signal) return false;
     switch (m.kind) {
         case Kind::max: case Kind::min: case Kind::pp: case Kind::avg: case Kind::rms: case Kind::integ:
-        // ISO 2631-1's filters are causal: filtering the record so far gives
-        // the value a run stopped here would report.
-        case Kind::aw: case Kind::vdv: case Kind::mtvv: case Kind::crest: case Kind::vtv: case Kind::seat:
             return true;
         default:
-            return false;
+            // ISO 2631-1's filters are causal: filtering the record so far
+            // gives the value a run stopped here would report.
+            return weighted(m);
     }
 }
 
